@@ -1,0 +1,22 @@
+include(GoogleTest)
+
+# Helpers every test binary shares (locating ../shared/data, temp dirs, running the CLI).
+add_library(lvo_test_support STATIC support/test_data.cpp)
+target_include_directories(lvo_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lvo_test_support PUBLIC GTest::gtest lvo_framework PRIVATE lvo_warnings)
+target_compile_definitions(lvo_test_support PRIVATE
+  LVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# Unit tests of the host: one binary for everything under tests/unit/.
+file(GLOB LVO_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(lvo_unit_tests ${LVO_UNIT_TEST_SOURCES})
+target_link_libraries(lvo_unit_tests PRIVATE lvo_test_support lvo_framework GTest::gtest_main lvo_warnings
+                      opencv_imgproc)
+gtest_discover_tests(lvo_unit_tests DISCOVERY_TIMEOUT 60)
+
+foreach(sub abi contract e2e)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
