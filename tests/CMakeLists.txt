@@ -15,8 +15,10 @@ target_link_libraries(lvo_unit_tests PRIVATE lvo_test_support lvo_framework GTes
                       opencv_imgproc)
 gtest_discover_tests(lvo_unit_tests DISCOVERY_TIMEOUT 60)
 
-foreach(sub abi contract e2e)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
+# Every other folder with a CMakeLists.txt (abi/, contract/, e2e/, ...) adds its own binaries.
+file(GLOB LVO_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${LVO_TEST_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
   endif()
 endforeach()

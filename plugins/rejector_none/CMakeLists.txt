@@ -1,0 +1,1 @@
+lvo_add_plugin(rejector_none SOURCES rejector_none.cpp LIBRARIES lvo_warnings)
