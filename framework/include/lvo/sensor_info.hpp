@@ -3,7 +3,9 @@
 // Field meanings and fallbacks: FORMATS.md section 3.1.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace lvo {
@@ -23,6 +25,11 @@ const char* to_string(UdpProfile profile);
 bool profile_has_signal(UdpProfile profile);
 bool profile_has_near_ir(UdpProfile profile);
 bool profile_has_reflectivity(UdpProfile profile);
+/// Inverse of to_string; also accepts aliases ("RNG15_RFL8_NIR8_DUAL" for the FUSA profile).
+/// nullopt for names lidarvo cannot decode.
+std::optional<UdpProfile> udp_profile_from_string(std::string_view name);
+/// Comma-separated list of the decodable profile names, for error messages.
+std::string supported_udp_profiles();
 
 /// Everything needed to decode packets and compute XYZ. Angles in degrees, as in the JSON;
 /// transforms are row-major 4x4 with translation in millimetres, as in the JSON.
@@ -48,6 +55,11 @@ struct SensorInfo {
   UdpProfile udp_profile = UdpProfile::Legacy;
   int udp_port_lidar = 7502;
   int udp_port_imu = 7503;
+
+  /// Number of measurement ids inside column_window (the window may wrap past W-1 to 0).
+  int column_window_size() const;
+  /// True when measurement id m lies inside column_window.
+  bool in_column_window(int m) const;
 };
 
 }  // namespace lvo

@@ -147,6 +147,8 @@ typedef struct lvo_correspondences_2d_out {
   uint64_t count;
   uint64_t num_features_prev; /**< features/tracks available in the previous frame (diagnostics) */
   uint64_t num_features_cur;  /**< features detected/tracked in the current frame (diagnostics) */
+  double detect_ms;           /**< time spent detecting/describing this call (0 if not measured) */
+  double match_ms;            /**< time spent matching/tracking this call (0 if not measured) */
 } lvo_correspondences_2d_out;
 
 /** Input of a rejector. */
@@ -226,7 +228,7 @@ typedef struct lvo_param_value {
 
 /** Functions every instance has, first member of every kind's vtable. */
 typedef struct lvo_instance_base_vtable {
-  uint32_t struct_size;
+  uint32_t struct_size; /**< size of the WHOLE kind-specific vtable (e.g. sizeof(lvo_projector_vtable)) */
   void (*destroy)(void* self);
   /** Message of the last failed call; owned by the instance, valid until its next call. */
   const char* (*last_error)(void* self);

@@ -194,7 +194,7 @@ struct Trampolines {
   static lvo_status reset(void* self) noexcept {
     return guarded(obj(self), [&] { obj(self)->reset(); });
   }
-  static lvo_instance_base_vtable base() { return {sizeof(lvo_instance_base_vtable), &destroy, &last_error, &reset}; }
+  static lvo_instance_base_vtable base(uint32_t vtable_size) { return {vtable_size, &destroy, &last_error, &reset}; }
 
   static lvo_status project(void* self, const lvo_scan_view* scan, lvo_image_view* image, lvo_image_view* mask) noexcept {
     if (!scan || !image || !mask) return null_argument(obj(self), "project(scan, image_out, mask_out)");
@@ -216,17 +216,17 @@ struct Trampolines {
 
   static const void* vtable() {
     if constexpr (std::is_base_of_v<Projector, T>) {
-      static const lvo_projector_vtable vt{base(), &project};
+      static const lvo_projector_vtable vt{base(sizeof(lvo_projector_vtable)), &project};
       return &vt;
     } else if constexpr (std::is_base_of_v<FeatureFrontend, T>) {
-      static const lvo_frontend_vtable vt{base(), &match};
+      static const lvo_frontend_vtable vt{base(sizeof(lvo_frontend_vtable)), &match};
       return &vt;
     } else if constexpr (std::is_base_of_v<OutlierRejector, T>) {
-      static const lvo_rejector_vtable vt{base(), &reject};
+      static const lvo_rejector_vtable vt{base(sizeof(lvo_rejector_vtable)), &reject};
       return &vt;
     } else {
       static_assert(std::is_base_of_v<PoseSolver, T>, "a plugin derives from one of the four kinds");
-      static const lvo_solver_vtable vt{base(), &solve};
+      static const lvo_solver_vtable vt{base(sizeof(lvo_solver_vtable)), &solve};
       return &vt;
     }
   }
