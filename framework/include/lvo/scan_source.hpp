@@ -31,4 +31,11 @@ struct SourceOptions {
 /// file and what was expected.
 std::unique_ptr<ScanSource> open_scan_source(const std::string& input_path, const SourceOptions& options);
 
+/// The metadata file open_scan_source uses when options.metadata_path is empty:
+/// <input without extension>.json next to the input.
+std::string default_metadata_path(const std::string& input_path);
+
+/// Human-readable list of the input formats open_scan_source accepts (for --help and errors).
+std::string supported_input_formats();
+
 }  // namespace lvo
