@@ -1,0 +1,2 @@
+lvo_add_plugin(projector_range SOURCES range_projector_plugin.cpp
+  LIBRARIES lvo_warnings lvo_projector_common opencv_core opencv_imgproc)
