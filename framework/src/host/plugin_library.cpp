@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include <boost/dll/shared_library.hpp>
+#include <dlfcn.h>
 
 #include "host/loaded_library.hpp"
 #include "lvo/errors.hpp"
@@ -29,6 +30,18 @@ lvo_plugin_kind kind_from_name(const std::string& word) {
 namespace {
 
 std::string str_or_empty(const char* s) { return s ? s : ""; }
+
+/// Boost.DLL reports a failed load as a bare errno text; the dynamic loader knows the real
+/// reason (e.g. "undefined symbol: ..."), so ask it again.
+std::string loader_message(const std::string& path, const std::string& fallback) {
+  ::dlerror();
+  if (void* h = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL)) {
+    ::dlclose(h);
+    return fallback;
+  }
+  const char* why = ::dlerror();
+  return why ? why : fallback;
+}
 
 std::vector<std::string> split_choices(const char* choices) {
   std::vector<std::string> out;
@@ -83,7 +96,7 @@ std::vector<PluginInfo> load_plugin_library(const std::string& path) {
   boost::dll::fs::error_code ec;
   // RTLD_LOCAL: a plugin's symbols never satisfy another plugin's; RTLD_NOW: fail here, not mid-run.
   lib->handle.load(path, boost::dll::load_mode::rtld_local | boost::dll::load_mode::rtld_now, ec);
-  if (ec) throw ConfigError(path + ": cannot load shared library: " + ec.message());
+  if (ec) throw ConfigError(path + ": cannot load shared library: " + loader_message(path, ec.message()));
   if (!lib->handle.has(LVO_PLUGIN_ENTRY_POINT))
     throw ConfigError(path + ": not a lidarvo plugin: no exported entry point '" LVO_PLUGIN_ENTRY_POINT
                       "' (use LVO_PLUGIN_LIBRARY from lvo/sdk/plugin.hpp)");

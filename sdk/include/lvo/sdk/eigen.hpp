@@ -15,7 +15,8 @@ inline Eigen::Matrix4d to_matrix(const double T[16]) {
 
 /// 4x4 matrix -> 16 row-major doubles.
 inline void to_array(const Eigen::Matrix4d& M, double T[16]) {
-  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(T) = M;
+  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> out(T);
+  out = M;
 }
 
 inline Eigen::Vector3d prev_point(const lvo_correspondence_3d& c) { return {c.p_prev[0], c.p_prev[1], c.p_prev[2]}; }

@@ -1,0 +1,63 @@
+#pragma once
+// Executes a validated pipeline graph on consecutive scans: one call per scan, each node one
+// plugin call with plain data (ARCHITECTURE.md "The data path").
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lvo/graph/pipeline_config.hpp"
+#include "lvo/lidar_scan.hpp"
+
+namespace lvo {
+
+/// Wall time per stage for one scan, summed over the nodes of each kind, milliseconds.
+struct StageTimes {
+  double project_ms = 0;
+  double detect_ms = 0;  ///< reported by the frontend (0 if it does not measure)
+  double match_ms = 0;   ///< whole frontend call minus detect_ms
+  double lift_ms = 0;
+  double reject_ms = 0;
+  double solve_ms = 0;
+  double total_ms = 0;
+};
+
+/// What the pipeline made of one scan.
+struct StepResult {
+  bool has_step = false;  ///< false for the first scan (nothing to match against)
+  bool ok = false;        ///< a pose was estimated and passed the sanity checks
+  std::string failure;    ///< why not ok (empty when ok)
+  Eigen::Matrix4d T_prev_cur = Eigen::Matrix4d::Identity();  ///< p_prev = T_prev_cur * p_cur (os_sensor frames)
+  size_t num_features_prev = 0, num_features_cur = 0;
+  size_t num_matches = 0, num_lifted = 0, num_inliers = 0;
+  double rmse_m = 0, condition = 0;
+  StageTimes times;
+};
+
+class Pipeline {
+ public:
+  /// Creates one plugin instance per node. Throws ConfigError if a plugin refuses its params.
+  explicit Pipeline(const PipelineConfig& config);
+  ~Pipeline();
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  /// Consumes the next scan. `T_prev_cur_predicted` (e.g. constant velocity) is passed to the
+  /// stages as a hint. Recoverable problems (too few matches/inliers, degenerate geometry, an
+  /// implausible step) give ok = false with the reason; InputError/PluginError propagate.
+  StepResult process(LidarScan scan, const std::optional<Eigen::Matrix4d>& T_prev_cur_predicted);
+
+  /// Forget all state (the next scan starts a new sequence).
+  void reset();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// View of a LidarScan for plugins (no copy; valid while `scan` lives).
+lvo_scan_view make_scan_view(const LidarScan& scan);
+
+}  // namespace lvo

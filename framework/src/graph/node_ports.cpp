@@ -1,0 +1,93 @@
+#include "graph/node_ports.hpp"
+
+#include <limits>
+
+namespace lvo::graph {
+
+const std::vector<KindSpec>& kind_specs() {
+  static const std::vector<KindSpec> specs = {
+      {NodeKind::Projector, "projector", true, {{"scan", PortType::Scan, false, kSourceNodeName}}, {"image", PortType::Image, false, ""}},
+      {NodeKind::Frontend, "frontend", true, {{"image", PortType::Image, false, ""}}, {"matches", PortType::Matches2D, false, ""}},
+      {NodeKind::Lift, "lift", false, {{"matches", PortType::Matches2D, true, ""}}, {"correspondences", PortType::Correspondences3D, false, ""}},
+      {NodeKind::Rejector, "rejector", true, {{"correspondences", PortType::Correspondences3D, true, ""}}, {"inliers", PortType::Inliers, false, ""}},
+      {NodeKind::Solver, "solver", true, {{"inliers", PortType::Inliers, false, ""}}, {"pose", PortType::Pose, false, ""}},
+  };
+  return specs;
+}
+
+const KindSpec* find_kind(const std::string& word) {
+  for (const KindSpec& k : kind_specs())
+    if (word == k.word) return &k;
+  return nullptr;
+}
+
+const KindSpec& spec_of(NodeKind kind) {
+  for (const KindSpec& k : kind_specs())
+    if (k.kind == kind) return k;
+  return kind_specs().front();
+}
+
+}  // namespace lvo::graph
+
+namespace lvo {
+
+const char* node_kind_name(NodeKind kind) { return graph::spec_of(kind).word; }
+
+const char* port_type_name(PortType type) {
+  switch (type) {
+    case PortType::Scan: return "scan";
+    case PortType::Image: return "image";
+    case PortType::Matches2D: return "2D matches";
+    case PortType::Correspondences3D: return "3D correspondences";
+    case PortType::Inliers: return "inliers";
+    default: return "pose";
+  }
+}
+
+namespace {
+host::ParamInfo number(const char* name, double def, double lo, double hi, const char* unit, const char* doc) {
+  host::ParamInfo p;
+  p.name = name;
+  p.type = LVO_PARAM_DOUBLE;
+  p.default_number = def;
+  p.min_value = lo;
+  p.max_value = hi;
+  p.unit = unit;
+  p.doc = doc;
+  return p;
+}
+host::ParamInfo integer(const char* name, int def, int lo, int hi, const char* doc) {
+  host::ParamInfo p = number(name, def, lo, hi, "", doc);
+  p.type = LVO_PARAM_INT;
+  return p;
+}
+host::ParamInfo boolean(const char* name, bool def, const char* doc) {
+  host::ParamInfo p = number(name, def ? 1 : 0, 0, 1, "", doc);
+  p.type = LVO_PARAM_BOOL;
+  return p;
+}
+}  // namespace
+
+const std::vector<host::ParamInfo>& lift_node_params() {
+  static const std::vector<host::ParamInfo> params = {
+      number("min_range_m", 0.5, 0.0, 1000.0, "m", "Returns closer than this are not lifted (sensor housing, operator)."),
+      number("max_range_m", 200.0, 0.0, 10000.0, "m", "Returns farther than this are not lifted (few cm per pixel beyond)."),
+      number("max_depth_jump_fraction", 0.1, 0.0, 1.0, "",
+             "Neighbouring ranges differing by more than this fraction of the nearer one are a depth edge (mixed pixels)."),
+      boolean("subpixel", true, "Interpolate xyz bilinearly at the sub-pixel position where the neighbourhood is continuous."),
+      number("weight_reference_range_m", 20.0, 0.0, 1e4, "m",
+             "Range at which a point's angular noise equals its range noise; sets correspondence weights (0: all 1)."),
+  };
+  return params;
+}
+
+const std::vector<host::ParamInfo>& runner_params() {
+  static const std::vector<host::ParamInfo> params = {
+      integer("min_inliers", 8, 3, 100000, "A step with fewer inliers falls back to the constant-velocity prediction."),
+      number("max_step_translation_m", 10.0, 0.0, 1e6, "m", "A step moving farther than this is rejected as a failure."),
+      number("max_step_rotation_deg", 90.0, 0.0, 180.0, "deg", "A step rotating more than this is rejected as a failure."),
+  };
+  return params;
+}
+
+}  // namespace lvo

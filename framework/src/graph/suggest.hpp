@@ -1,0 +1,2 @@
+#pragma once
+#include "lvo/graph/param_text.hpp"

@@ -1,0 +1,297 @@
+// One scan through the graph: projectors -> frontends -> lift -> rejectors -> solver.
+// Nodes run in topological order. A node whose inputs did not produce (first scan, a failed
+// upstream step) is skipped; multi-input ports use whichever of their inputs produced, so one
+// failing branch of a combined graph does not sink the step.
+#include "lvo/pipeline/pipeline.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include <Eigen/Geometry>
+
+#include "graph/params.hpp"
+#include "lvo/errors.hpp"
+#include "lvo/lift.hpp"
+#include "lvo/sdk/eigen.hpp"
+#include "pipeline/image_frame.hpp"
+
+namespace lvo {
+
+static_assert(sizeof(int) == sizeof(int32_t), "pixel_shift_by_row is passed to plugins as int32_t");
+
+lvo_scan_view make_scan_view(const LidarScan& scan) {
+  lvo_scan_view v{};
+  v.struct_size = sizeof(lvo_scan_view);
+  v.height = scan.height;
+  v.width = scan.width;
+  v.range_m = scan.range_m.data();
+  v.signal = scan.has_signal() ? scan.signal.data() : nullptr;
+  v.near_ir = scan.has_near_ir() ? scan.near_ir.data() : nullptr;
+  v.reflectivity = scan.has_reflectivity() ? scan.reflectivity.data() : nullptr;
+  v.xyz_m = scan.xyz_m.data();
+  v.valid = scan.valid.data();
+  v.column_timestamp_ns = scan.column_timestamp_ns.data();
+  v.pixel_shift_by_row = scan.sensor ? reinterpret_cast<const int32_t*>(scan.sensor->pixel_shift_by_row.data()) : nullptr;
+  v.udp_profile = scan.sensor ? to_string(scan.sensor->udp_profile) : "unknown";
+  v.scan_index = scan.scan_index;
+  return v;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+/// Runtime state of one node.
+struct NodeState {
+  const NodeConfig* config = nullptr;
+  std::unique_ptr<host::ProjectorInstance> projector;
+  std::unique_ptr<host::FrontendInstance> frontend;
+  std::unique_ptr<host::RejectorInstance> rejector;
+  std::unique_ptr<host::SolverInstance> solver;
+  LiftOptions lift_options;
+
+  bool produced = false;  // output valid for the current scan
+  // projector
+  ImageFrame frame_prev, frame_cur;
+  // frontend / lift / rejector / solver outputs (host-owned copies)
+  std::vector<lvo_correspondence_2d> matches;
+  std::vector<lvo_correspondence_3d> correspondences;  // lift output, or rejector's merged input
+  std::vector<uint32_t> inliers;
+  bool has_model = false;
+  double T_model[16] = {};
+  lvo_pose_out pose{};
+};
+
+LiftOptions lift_options_of(const NodeConfig& n) {
+  LiftOptions o;
+  o.min_range_m = graph::param_number(n.params, "min_range_m");
+  o.max_range_m = graph::param_number(n.params, "max_range_m");
+  o.max_depth_jump_fraction = graph::param_number(n.params, "max_depth_jump_fraction");
+  o.subpixel = graph::param_number(n.params, "subpixel") != 0.0;
+  o.weight_reference_range_m = graph::param_number(n.params, "weight_reference_range_m");
+  return o;
+}
+
+double rotation_angle_deg(const Eigen::Matrix3d& R) {
+  const double c = std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0);
+  return std::acos(c) * 180.0 / M_PI;
+}
+
+}  // namespace
+
+struct Pipeline::Impl {
+  const PipelineConfig config;  // a copy: NodeState points into it
+  std::vector<NodeState> nodes;
+  std::optional<LidarScan> scan_prev;
+  uint64_t next_frame_id = 1;
+
+  explicit Impl(const PipelineConfig& c) : config(c) {
+    nodes.resize(c.nodes.size());
+    for (size_t i = 0; i < c.nodes.size(); ++i) {
+      const NodeConfig& n = c.nodes[i];
+      NodeState& s = nodes[i];
+      s.config = &n;
+      switch (n.kind) {
+        case NodeKind::Projector: s.projector = std::make_unique<host::ProjectorInstance>(*n.plugin_info, n.params); break;
+        case NodeKind::Frontend: s.frontend = std::make_unique<host::FrontendInstance>(*n.plugin_info, n.params); break;
+        case NodeKind::Lift: s.lift_options = lift_options_of(n); break;
+        case NodeKind::Rejector: s.rejector = std::make_unique<host::RejectorInstance>(*n.plugin_info, n.params); break;
+        case NodeKind::Solver: s.solver = std::make_unique<host::SolverInstance>(*n.plugin_info, n.params); break;
+      }
+    }
+  }
+
+  NodeState& state(const std::string& name) {
+    for (NodeState& s : nodes)
+      if (s.config->name == name) return s;
+    throw PluginError("internal: node '" + name + "' not found");
+  }
+
+  /// Sources of a node's only input port that produced this scan.
+  std::vector<NodeState*> produced_inputs(const NodeState& s) {
+    std::vector<NodeState*> out;
+    for (const auto& [port, sources] : s.config->inputs)
+      for (const std::string& src : sources)
+        if (src != kSourceNodeName && state(src).produced) out.push_back(&state(src));
+    return out;
+  }
+
+  void run_projector(NodeState& s, const lvo_scan_view& view, const LidarScan& scan, StepResult& r) {
+    const auto t0 = Clock::now();
+    lvo_image_view image{}, mask{};
+    s.projector->project(view, image, mask);
+    std::swap(s.frame_prev, s.frame_cur);
+    s.frame_cur.assign(image, mask, next_frame_id++, scan.timestamp_ns(), s.config->name, scan.height, scan.width);
+    s.produced = true;
+    r.times.project_ms += ms_since(t0);
+  }
+
+  void run_frontend(NodeState& s, NodeState& image_node, const lvo_motion_hint& hint, const LidarScan& prev,
+                    const LidarScan& cur, StepResult& r) {
+    const lvo_scan_view view_prev = make_scan_view(prev), view_cur = make_scan_view(cur);
+    const lvo_frame_view frame_prev = image_node.frame_prev.view(&view_prev);
+    const lvo_frame_view frame_cur = image_node.frame_cur.view(&view_cur);
+    const auto t0 = Clock::now();
+    lvo_correspondences_2d_out out{};
+    s.frontend->match(frame_prev, frame_cur, &hint, out);
+    const double call_ms = ms_since(t0);
+    if (out.count > 0 && !out.data) throw PluginError(s.frontend->name() + " match: returned a count with null data");
+    s.matches.assign(out.data, out.data + out.count);
+    const double detect_ms = LVO_HAS_FIELD(&out, lvo_correspondences_2d_out, detect_ms) ? out.detect_ms : 0.0;
+    r.times.detect_ms += detect_ms;
+    r.times.match_ms += std::max(0.0, call_ms - detect_ms);
+    r.num_features_prev += out.num_features_prev;
+    r.num_features_cur += out.num_features_cur;
+    r.num_matches += out.count;
+    s.produced = true;
+  }
+
+  void run_lift(NodeState& s, const LidarScan& prev, const LidarScan& cur, StepResult& r) {
+    const auto t0 = Clock::now();
+    s.correspondences.clear();
+    std::vector<lvo_correspondence_3d> lifted;
+    for (NodeState* in : produced_inputs(s)) {
+      LiftStats stats;
+      lift_correspondences(prev, cur, in->matches.data(), in->matches.size(), s.lift_options, lifted, &stats);
+      s.correspondences.insert(s.correspondences.end(), lifted.begin(), lifted.end());
+    }
+    r.num_lifted += s.correspondences.size();
+    s.produced = true;
+    r.times.lift_ms += ms_since(t0);
+  }
+
+  void run_rejector(NodeState& s, const lvo_motion_hint& hint, StepResult& r) {
+    const auto t0 = Clock::now();
+    s.correspondences.clear();  // merged inputs: the indices below refer to this array
+    for (NodeState* in : produced_inputs(s))
+      s.correspondences.insert(s.correspondences.end(), in->correspondences.begin(), in->correspondences.end());
+    lvo_reject_input input{sizeof(lvo_reject_input), s.correspondences.data(), s.correspondences.size(), &hint};
+    lvo_inliers_out out{};
+    s.rejector->reject(input, out);
+    r.times.reject_ms += ms_since(t0);
+    if (out.count > 0 && !out.indices) throw PluginError(s.rejector->name() + " reject: returned a count with null indices");
+    s.inliers.assign(out.indices, out.indices + out.count);
+    for (uint32_t i : s.inliers)
+      if (i >= s.correspondences.size()) throw PluginError(s.rejector->name() + " reject: inlier index out of range");
+    s.has_model = out.has_model != 0;
+    std::memcpy(s.T_model, out.T_prev_cur, sizeof(s.T_model));
+    r.num_inliers = s.inliers.size();
+    if (static_cast<int>(s.inliers.size()) < config.runner.min_inliers)
+      throw StepFailure(s.rejector->name() + ": " + std::to_string(s.inliers.size()) + " inliers of " +
+                        std::to_string(s.correspondences.size()) + " correspondences, runner.min_inliers is " +
+                        std::to_string(config.runner.min_inliers));
+    s.produced = true;
+  }
+
+  void run_solver(NodeState& s, NodeState& rejector, const LidarScan& prev, const LidarScan& cur, StepResult& r) {
+    const lvo_scan_view view_prev = make_scan_view(prev), view_cur = make_scan_view(cur);
+    lvo_solve_input input{};
+    input.struct_size = sizeof(lvo_solve_input);
+    input.correspondences = rejector.correspondences.data();
+    input.count = rejector.correspondences.size();
+    input.indices = rejector.inliers.data();
+    input.index_count = rejector.inliers.size();
+    input.T_prev_cur_init = rejector.has_model ? rejector.T_model : nullptr;
+    input.scan_prev = &view_prev;
+    input.scan_cur = &view_cur;
+    const auto t0 = Clock::now();
+    s.solver->solve(input, s.pose);
+    r.times.solve_ms += ms_since(t0);
+    s.produced = true;
+  }
+
+  /// The output pose must be a finite rigid motion of plausible size.
+  void accept_pose(const NodeState& s, StepResult& r) {
+    const Eigen::Matrix4d T = sdk::to_matrix(s.pose.T_prev_cur);
+    if (!T.allFinite()) throw StepFailure(s.solver->name() + ": returned a non-finite pose");
+    const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0)
+      throw StepFailure(s.solver->name() + ": returned a rotation that is not orthonormal");
+    const double t_m = T.topRightCorner<3, 1>().norm(), angle_deg = rotation_angle_deg(R);
+    if (t_m > config.runner.max_step_translation_m || angle_deg > config.runner.max_step_rotation_deg)
+      throw StepFailure("implausible step: " + std::to_string(t_m) + " m, " + std::to_string(angle_deg) +
+                        " deg (runner.max_step_translation_m / max_step_rotation_deg)");
+    r.T_prev_cur = T;
+    r.rmse_m = s.pose.rmse_m;
+    r.condition = s.pose.condition;
+    r.ok = true;
+  }
+
+  StepResult process(LidarScan scan, const std::optional<Eigen::Matrix4d>& prediction) {
+    const auto t_start = Clock::now();
+    StepResult r;
+    r.has_step = scan_prev.has_value();
+    lvo_motion_hint hint{};
+    hint.struct_size = sizeof(lvo_motion_hint);
+    hint.has_prediction = prediction.has_value();
+    sdk::to_array(prediction.value_or(Eigen::Matrix4d::Identity()), hint.T_prev_cur);
+
+    for (NodeState& s : nodes) s.produced = false;
+    const lvo_scan_view view = make_scan_view(scan);
+    // Projectors first and always: the next scan needs this scan's images even if this step fails.
+    for (NodeState& s : nodes)
+      if (s.projector) run_projector(s, view, scan, r);
+
+    if (r.has_step) {
+      for (NodeState& s : nodes) {
+        try {
+          switch (s.config->kind) {
+            case NodeKind::Projector: break;
+            case NodeKind::Frontend: {
+              NodeState& image_node = state(s.config->inputs.at("image").front());
+              if (image_node.produced && image_node.frame_prev.valid()) run_frontend(s, image_node, hint, *scan_prev, scan, r);
+              break;
+            }
+            case NodeKind::Lift:
+              if (!produced_inputs(s).empty()) run_lift(s, *scan_prev, scan, r);
+              break;
+            case NodeKind::Rejector:
+              if (!produced_inputs(s).empty()) run_rejector(s, hint, r);
+              break;
+            case NodeKind::Solver: {
+              NodeState& rej = state(s.config->inputs.at("inliers").front());
+              if (rej.produced) run_solver(s, rej, *scan_prev, scan, r);
+              break;
+            }
+          }
+        } catch (const StepFailure& e) {
+          if (r.failure.empty()) r.failure = e.what();
+        }
+      }
+      NodeState& out = state(config.output_node);
+      try {
+        if (out.produced) accept_pose(out, r);
+      } catch (const StepFailure& e) {
+        r.failure = e.what();
+      }
+      if (!r.ok && r.failure.empty()) r.failure = "the output node '" + config.output_node + "' produced no pose";
+    }
+    scan_prev = std::move(scan);
+    r.times.total_ms = ms_since(t_start);
+    return r;
+  }
+};
+
+Pipeline::Pipeline(const PipelineConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+Pipeline::~Pipeline() = default;
+
+StepResult Pipeline::process(LidarScan scan, const std::optional<Eigen::Matrix4d>& T_prev_cur_predicted) {
+  return impl_->process(std::move(scan), T_prev_cur_predicted);
+}
+
+void Pipeline::reset() {
+  impl_->scan_prev.reset();
+  for (NodeState& s : impl_->nodes) {
+    s.frame_prev = ImageFrame();
+    s.frame_cur = ImageFrame();
+    for (host::PluginInstance* p : {static_cast<host::PluginInstance*>(s.projector.get()),
+                                    static_cast<host::PluginInstance*>(s.frontend.get()),
+                                    static_cast<host::PluginInstance*>(s.rejector.get()),
+                                    static_cast<host::PluginInstance*>(s.solver.get())})
+      if (p) p->reset();
+  }
+}
+
+}  // namespace lvo

@@ -1,0 +1,55 @@
+#include <cstdio>
+#include <filesystem>
+
+#include <spdlog/spdlog.h>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "lvo/graph/pipeline_config.hpp"
+#include "lvo/runner/runner.hpp"
+
+namespace lvo::cli {
+
+namespace {
+const std::vector<OptionSpec>& run_options() {
+  static const std::vector<OptionSpec> specs = {
+      {"config", 'c', true, "pipeline YAML (e.g. configs/default.yaml)", "FILE"},
+      {"input", 'i', true, "recording: Ouster pcap", "PATH"},
+      {"meta", 'm', true, "metadata JSON (default: <input stem>.json next to the input)", "JSON"},
+      {"output", 'o', true, "output folder (created): trajectory.tum, trajectory.kitti, diagnostics.csv", "DIR"},
+      {"max-scans", 0, true, "stop after N scans (default: all)", "N"},
+      {"max-missing-columns", 0, true, "drop frames missing more than this fraction of columns (default 0.1)", "F"},
+      {"no-progress", 0, false, "never draw the progress line", ""},
+      {"help", 'h', false, "this help", ""},
+  };
+  return specs;
+}
+}  // namespace
+
+int cmd_run(const std::vector<std::string>& argv) {
+  const Args args(argv, run_options());
+  if (args.has("help")) {
+    std::printf("usage: lvo run -c CONFIG -i INPUT [-m META.json] -o OUT_DIR\n\n%s", format_options(run_options()).c_str());
+    return 0;
+  }
+  if (!args.positionals().empty()) throw UsageError{"unexpected argument '" + args.positionals().front() + "'"};
+  RunOptions options;
+  const std::string config_path = args.require("config");
+  options.input_path = args.require("input");
+  options.output_dir = args.require("output");
+  options.source.metadata_path = args.get("meta").value_or("");
+  options.source.max_missing_column_fraction = args.get_double("max-missing-columns", 0.1);
+  options.max_scans = static_cast<uint64_t>(std::max(0LL, args.get_int("max-scans", 0)));
+  options.progress = !args.has("no-progress");
+
+  host::PluginRegistry registry;
+  const PipelineConfig config = load_pipeline_config(config_path, registry);
+  const RunSummary s = run_odometry(config, options);
+  const double ms_per_scan = s.scans ? s.pipeline_ms_total / s.scans : 0.0;
+  spdlog::info("{} scans ({} ok, {} fallback) in {:.2f} s; pipeline {:.2f} ms/scan ({:.0f} scans/s)", s.scans, s.steps_ok,
+               s.fallbacks, s.wall_s, ms_per_scan, ms_per_scan > 0 ? 1000.0 / ms_per_scan : 0.0);
+  std::printf("%s\n", (std::filesystem::path(options.output_dir) / "trajectory.tum").string().c_str());
+  return 0;
+}
+
+}  // namespace lvo::cli
