@@ -32,7 +32,9 @@ class Reader {
   [[noreturn]] void fail(const std::string& what) const { throw InputError(source_ + ": " + what); }
 
   static bool has(const YAML::Node& section, const char* key) {
-    return section.IsMap() && section[key] && !section[key].IsNull();
+    if (!section || !section.IsMap()) return false;
+    const YAML::Node n = section[key];
+    return n && !n.IsNull();
   }
 
   std::string get_string(const YAML::Node& section, const char* key, const std::string& fallback) const {
@@ -97,25 +99,19 @@ Sections split_dialect(const YAML::Node& root, const Reader& rd) {
     for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
     return s;
   };
-  Sections s;
+  // Sections are copy-constructed, never assigned (assigning a yaml-cpp node rebinds what it
+  // refers to). Absent keys become null nodes: querying the type of an absent one throws.
+  const auto child = [&root](const char* key) { return root[key] ? YAML::Node(root[key]) : YAML::Node(); };
   if (present.size() == std::size(kNestedKeys)) {
     for (const char* k : {"sensor_info", "beam_intrinsics", "imu_intrinsics", "lidar_intrinsics", "config_params"})
       if (!root[k].IsMap()) rd.fail(std::string(k) + " is not an object");
-    s.nested = true;
-    s.sensor_info = root["sensor_info"];
-    s.beam_intrinsics = root["beam_intrinsics"];
-    s.imu_intrinsics = root["imu_intrinsics"];
-    s.lidar_intrinsics = root["lidar_intrinsics"];
-    s.config_params = root["config_params"];
-    s.data_format = root["lidar_data_format"];
-    return s;
+    return Sections{child("sensor_info"),   child("beam_intrinsics"),   child("imu_intrinsics"),
+                    child("lidar_intrinsics"), child("config_params"), child("lidar_data_format"), true};
   }
   if (!present.empty())
     rd.fail("mixes the two metadata dialects: has nested key(s) " + join(present) + " but lacks " + join(missing) +
             "; expected either all seven nested objects or the legacy flat layout");
-  s.sensor_info = s.beam_intrinsics = s.imu_intrinsics = s.lidar_intrinsics = s.config_params = root;
-  s.data_format = root["data_format"];
-  return s;
+  return Sections{root, root, root, root, root, child("data_format"), false};
 }
 
 // FW 1.x destagger pattern: 4 distinct shifts repeated, depending on W only.
