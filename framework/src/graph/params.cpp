@@ -71,11 +71,11 @@ std::string format_default(const host::ParamInfo& p) {
 
 host::ParamValues validate_params(const YAML::Node& params, const std::vector<host::ParamInfo>& schema,
                                   const std::string& yaml_path, const std::string& owner, const YamlContext& ctx) {
-  if (params.IsDefined() && !params.IsNull() && !params.IsMap())
+  if (!is_absent(params) && !params.IsMap())
     ctx.fail(params, yaml_path, "expected a map of parameter: value");
   std::vector<std::string> known;
   for (const auto& p : schema) known.push_back(p.name);
-  if (params.IsMap()) {
+  if (is_map(params)) {
     for (const auto& kv : params) {
       const std::string key = kv.first.as<std::string>();
       bool found = false;
@@ -86,10 +86,10 @@ host::ParamValues validate_params(const YAML::Node& params, const std::vector<ho
   }
   host::ParamValues values;
   for (const host::ParamInfo& p : schema) {
-    const YAML::Node v = params.IsMap() ? params[p.name] : YAML::Node();
+    const YAML::Node v = child(params, p.name);
     const std::string path = yaml_path + "." + p.name;
     const std::string expected = "expected " + describe_param_type(p);
-    if (!v.IsDefined() || v.IsNull()) {
+    if (is_absent(v)) {
       switch (p.type) {
         case LVO_PARAM_BOOL: values.set_bool(p.name, p.default_number != 0); break;
         case LVO_PARAM_INT: values.set_int(p.name, static_cast<int64_t>(p.default_number)); break;

@@ -107,13 +107,13 @@ NodeConfig read_node(const std::string& name, const YAML::Node& node, const std:
   }
 
   const YAML::Node inputs = node["inputs"];
-  if (inputs.IsDefined() && !inputs.IsNull() && !inputs.IsMap()) ctx.fail(inputs, path + ".inputs", "expected a map of port: node");
+  if (!graph::is_absent(inputs) && !inputs.IsMap()) ctx.fail(inputs, path + ".inputs", "expected a map of port: node");
   std::vector<std::string> port_names;
   for (const auto& p : spec->inputs) port_names.push_back(p.name);
-  if (inputs.IsMap()) check_keys(inputs, port_names, path + ".inputs", ctx);
+  if (graph::is_map(inputs)) check_keys(inputs, port_names, path + ".inputs", ctx);
   for (const graph::PortSpec& port : spec->inputs) {
-    const YAML::Node v = inputs.IsMap() ? inputs[port.name] : YAML::Node();
-    if (!v.IsDefined() || v.IsNull()) {
+    const YAML::Node v = graph::child(inputs, port.name);
+    if (graph::is_absent(v)) {
       if (port.default_source.empty())
         ctx.fail(node, path + ".inputs." + port.name, std::string("missing: a ") + spec->word + " node needs its '" + port.name +
                                                           "' input (" + port_type_name(port.type) + ") bound to another node");
@@ -162,36 +162,48 @@ std::vector<size_t> topological_order(const std::vector<NodeConfig>& nodes, cons
   return order;
 }
 
-void check_edges(const std::vector<NodeConfig>& nodes, const YAML::Node& nodes_yaml, const YamlContext& ctx) {
+/// Every input names an existing node (optionally as "node.port" with its real output port).
+/// Rewrites "node.port" to "node".
+void resolve_sources(std::vector<NodeConfig>& nodes, const YAML::Node& nodes_yaml, const YamlContext& ctx) {
   std::vector<std::string> names{kSourceNodeName};
   for (const NodeConfig& n : nodes) names.push_back(n.name);
+  auto output_port_of = [&](const std::string& name) -> std::string {
+    for (const NodeConfig& m : nodes)
+      if (m.name == name) return graph::spec_of(m.kind).output.name;
+    return name == kSourceNodeName ? kSourceNodeName : "";
+  };
+  for (NodeConfig& n : nodes) {
+    for (auto& [port, sources] : n.inputs) {
+      const std::string path = "nodes." + n.name + ".inputs." + port;
+      const YAML::Node at = graph::child(graph::child(graph::child(nodes_yaml, n.name), "inputs"), port);
+      for (std::string& source : sources) {
+        std::string node_name = source, port_name;
+        if (const size_t dot = source.find('.'); dot != std::string::npos) {
+          node_name = source.substr(0, dot);
+          port_name = source.substr(dot + 1);
+        }
+        const std::string real_port = output_port_of(node_name);
+        if (real_port.empty()) ctx.fail(at, path, "no node named '" + node_name + "'" + graph::suggestion(node_name, names));
+        if (!port_name.empty() && port_name != real_port)
+          ctx.fail(at, path, "node '" + node_name + "' has no output port '" + port_name + "' (its output is '" + real_port + "')");
+        if (node_name == n.name) ctx.fail(at, path, "a node cannot consume its own output");
+        source = node_name;
+      }
+    }
+  }
+}
+
+/// The type each source produces matches the port that consumes it.
+void check_types(const std::vector<NodeConfig>& nodes, const YAML::Node& nodes_yaml, const YamlContext& ctx) {
   for (const NodeConfig& n : nodes) {
     for (const graph::PortSpec& port : graph::spec_of(n.kind).inputs) {
-      const std::string path = "nodes." + n.name + ".inputs." + port.name;
-      const YAML::Node at = nodes_yaml[n.name]["inputs"][port.name];
-      for (std::string source : n.inputs.at(port.name)) {
-        // "node.port" is accepted; every node has a single output port.
-        if (const size_t dot = source.find('.'); dot != std::string::npos) {
-          const std::string node_name = source.substr(0, dot), port_name = source.substr(dot + 1);
-          PortType t = PortType::Scan;
-          std::string expected_port = kSourceNodeName;
-          for (const NodeConfig& m : nodes)
-            if (m.name == node_name) expected_port = graph::spec_of(m.kind).output.name, t = graph::spec_of(m.kind).output.type;
-          (void)t;
-          if (port_name != expected_port)
-            ctx.fail(at, path, "node '" + node_name + "' has no output port '" + port_name + "' (its output is '" + expected_port + "')");
-          source = node_name;
-        }
-        if (source == n.name) ctx.fail(at, path, "a node cannot consume its own output");
+      for (const std::string& source : n.inputs.at(port.name)) {
         PortType produced = PortType::Scan;
-        if (source != kSourceNodeName) {
-          auto it = std::find_if(nodes.begin(), nodes.end(), [&](const NodeConfig& m) { return m.name == source; });
-          if (it == nodes.end()) ctx.fail(at, path, "no node named '" + source + "'" + graph::suggestion(source, names));
-          produced = graph::spec_of(it->kind).output.type;
-        }
+        for (const NodeConfig& m : nodes)
+          if (m.name == source) produced = graph::spec_of(m.kind).output.type;
         if (produced != port.type)
-          ctx.fail(at, path, "'" + source + "' produces " + port_type_name(produced) + ", but this port expects " +
-                                 port_type_name(port.type));
+          ctx.fail(graph::child(graph::child(graph::child(nodes_yaml, n.name), "inputs"), port.name), "nodes." + n.name + ".inputs." + port.name,
+                   "'" + source + "' produces " + port_type_name(produced) + ", but this port expects " + port_type_name(port.type));
       }
     }
   }
@@ -220,10 +232,10 @@ void check_reachability(const std::vector<NodeConfig>& nodes, const std::string&
   for (auto it = nodes.rbegin(); it != nodes.rend(); ++it)
     if (used.count(it->name))
       for (const auto& [port, sources] : it->inputs)
-        for (const std::string& s : sources) used.insert(s.substr(0, s.find('.')));
+        used.insert(sources.begin(), sources.end());
   for (const NodeConfig& n : nodes)
     if (!used.count(n.name))
-      ctx.fail(nodes_yaml[n.name], "nodes." + n.name, "not connected to the output '" + output + "' (nothing consumes it)");
+      ctx.fail(graph::child(nodes_yaml, n.name), "nodes." + n.name, "not connected to the output '" + output + "' (nothing consumes it)");
 }
 
 RunnerConfig read_runner(const YAML::Node& node, const YamlContext& ctx) {
@@ -262,11 +274,9 @@ PipelineConfig parse_pipeline_config(const std::string& yaml_text, const std::st
     const std::string name = kv.first.as<std::string>();
     nodes.push_back(read_node(name, kv.second, "nodes." + name, registry, ctx));
   }
-  check_edges(nodes, nodes_yaml, ctx);
-  for (NodeConfig& n : nodes)  // normalise "node.port" to "node" now that ports are checked
-    for (auto& [port, sources] : n.inputs)
-      for (std::string& s : sources) s = s.substr(0, s.find('.'));
+  resolve_sources(nodes, nodes_yaml, ctx);
   for (size_t i : topological_order(nodes, nodes_yaml, ctx)) cfg.nodes.push_back(nodes[i]);
+  check_types(cfg.nodes, nodes_yaml, ctx);
   cfg.output_node = choose_output(cfg.nodes, root, ctx);
   check_reachability(cfg.nodes, cfg.output_node, nodes_yaml, ctx);
   cfg.runner = read_runner(root["runner"], ctx);

@@ -8,6 +8,17 @@
 
 namespace lvo::graph {
 
+// yaml-cpp throws InvalidNode from Type()/IsMap()/Mark() on the placeholder a missing key
+// returns; only IsDefined() is safe on it. Every lookup of an optional key goes through these.
+inline bool is_map(const YAML::Node& n) { return n.IsDefined() && n.IsMap(); }
+inline bool is_absent(const YAML::Node& n) { return !n.IsDefined() || n.IsNull(); }
+/// n[key], or an undefined node when n is not a map or lacks the key (never throws).
+inline YAML::Node child(const YAML::Node& n, const std::string& key) {
+  if (!is_map(n)) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& cn = n;
+  return cn[key];
+}
+
 struct YamlContext {
   std::string file;
 

@@ -37,11 +37,23 @@ std::vector<std::string> PluginRegistry::search_dirs(const std::vector<std::stri
     for (std::string item; std::getline(ss, item, ':');)
       if (!item.empty()) dirs.push_back(item);
   }
-  // Installed layout: <prefix>/bin/lvo and <prefix>/lib/lvo/plugins.
+  // The executable's own tree: <prefix>/bin/lvo next to <prefix>/<libdir>/lvo/plugins. The build
+  // tree has the same layout (build/bin, build/lib/lvo/plugins), so this finds both; the baked-in
+  // build folder is only the fallback for executables that live elsewhere.
   boost::dll::fs::error_code ec;
   const auto exe = boost::dll::program_location(ec);
-  if (!ec) dirs.push_back((fs::path(exe.string()).parent_path().parent_path() / LVO_INSTALL_PLUGIN_SUBDIR).string());
-  dirs.push_back(LVO_BUILD_PLUGIN_DIR);
+  bool found_own = false;
+  if (!ec) {
+    const fs::path prefix = fs::path(exe.string()).parent_path().parent_path();
+    for (const fs::path& p : {prefix / LVO_INSTALL_PLUGIN_SUBDIR, prefix / "lib" / "lvo" / "plugins"}) {
+      std::error_code exists_ec;
+      if (fs::is_directory(p, exists_ec)) {
+        dirs.push_back(p.string());
+        found_own = true;
+      }
+    }
+  }
+  if (!found_own) dirs.push_back(LVO_BUILD_PLUGIN_DIR);
   // Each folder once, first occurrence wins.
   std::vector<std::string> unique;
   for (const std::string& d : dirs) {
