@@ -30,3 +30,5 @@ int cmd_check(const std::vector<std::string>& argv) {
 }
 
 }  // namespace lvo::cli
+
+LVO_REGISTER_COMMAND("check", lvo::cli::cmd_check, "validate pipeline configs without running them");

@@ -66,3 +66,5 @@ int cmd_plugins(const std::vector<std::string>& argv) {
 }
 
 }  // namespace lvo::cli
+
+LVO_REGISTER_COMMAND("plugins", lvo::cli::cmd_plugins, "list the plugins found, or `plugins describe NAME` for its parameters");

@@ -53,3 +53,5 @@ int cmd_run(const std::vector<std::string>& argv) {
 }
 
 }  // namespace lvo::cli
+
+LVO_REGISTER_COMMAND("run", lvo::cli::cmd_run, "run a pipeline on a recording: trajectory.tum/.kitti + diagnostics.csv");

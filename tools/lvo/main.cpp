@@ -1,8 +1,6 @@
 // lvo — the lidarvo command line. `lvo help` lists the subcommands.
 #include <cstdio>
 #include <cstring>
-#include <functional>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -15,23 +13,9 @@
 
 namespace {
 
-struct Command {
-  std::function<int(const std::vector<std::string>&)> run;
-  const char* summary;
-};
-
-const std::map<std::string, Command>& commands() {
-  static const std::map<std::string, Command> table = {
-      {"run", {lvo::cli::cmd_run, "run a pipeline on a recording: trajectory.tum/.kitti + diagnostics.csv"}},
-      {"check", {lvo::cli::cmd_check, "validate a pipeline config without running it"}},
-      {"plugins", {lvo::cli::cmd_plugins, "list the plugins found, or `plugins describe NAME` for its parameters"}},
-  };
-  return table;
-}
-
 void print_help() {
   std::printf("lvo — LiDAR odometry from Ouster scans treated as images\n\nusage: lvo <command> [options]\n\ncommands:\n");
-  for (const auto& [name, c] : commands()) std::printf("  %-10s %s\n", name.c_str(), c.summary);
+  for (const auto& [name, c] : lvo::cli::command_table()) std::printf("  %-10s %s\n", name.c_str(), c.summary.c_str());
   std::printf("\ncommon options:\n  --log-level LEVEL   trace|debug|info|warn|error|off (default info)\n"
               "\n`lvo <command> --help` shows a command's options. Exit codes: 0 ok, 1 internal/plugin error,\n"
               "2 bad usage or config, 3 bad input data.\n");
@@ -67,6 +51,13 @@ bool apply_log_level(std::vector<std::string>& args) {
 
 }  // namespace
 
+namespace lvo::cli {
+std::map<std::string, Command>& command_table() {
+  static std::map<std::string, Command> table;  // function-local: safe from static-init order
+  return table;
+}
+}  // namespace lvo::cli
+
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (!apply_log_level(args)) return 2;
@@ -74,8 +65,8 @@ int main(int argc, char** argv) {
     print_help();
     return args.empty() ? 2 : 0;
   }
-  const auto it = commands().find(args[0]);
-  if (it == commands().end()) {
+  const auto it = lvo::cli::command_table().find(args[0]);
+  if (it == lvo::cli::command_table().end()) {
     std::fprintf(stderr, "lvo: unknown command '%s' (see `lvo help`)\n", args[0].c_str());
     return 2;
   }
