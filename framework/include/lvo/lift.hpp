@@ -7,14 +7,16 @@
 // modulo W (a 360-degree scan: columns 0 and W-1 are neighbours); v outside [0, H) is rejected.
 //
 // Per pixel:
-//  1. subpixel: bilinear interpolation of xyz (and range) over the 2x2 pixels around (u, v)
-//     when all four are valid and their ranges are continuous, (max - min) / min <=
+//  1. The nearest pixel (floor(u), floor(v)) must be valid and not at a depth discontinuity
+//     with any valid 4-neighbour: such a pixel may be a mixed return between foreground and
+//     background (an invalid neighbour, i.e. no return, is not a discontinuity). This gate
+//     applies to the sub-pixel path too, so that every point within half a pixel of an edge
+//     pixel is rejected whichever side of the object it is on.
+//  2. subpixel: bilinear interpolation of xyz (and range) over the 2x2 pixel centres around
+//     (u, v) when all four are valid and their ranges are continuous, (max - min) / min <=
 //     max_depth_jump_fraction. In the top and bottom half-rows the row index is clamped, so the
-//     interpolation is along u only.
-//  2. otherwise the nearest pixel, if it is valid and not at a depth discontinuity with any
-//     valid 4-neighbour (such a pixel may be a mixed return between foreground and background;
-//     an invalid neighbour — no return — is not a discontinuity).
-//  3. the range of the result must be in [min_range_m, max_range_m].
+//     interpolation is along u only. Otherwise (or with subpixel off) the nearest pixel's xyz.
+//  3. The range of the result must be in [min_range_m, max_range_m].
 #include <cstddef>
 #include <optional>
 #include <vector>
@@ -34,7 +36,7 @@ struct LiftOptions {
   /// with 64 beams (0.7 deg apart: adjacent beams differ by ~7% at 10 m, ~14% at 20 m) and to
   /// ~30 m with 128 beams; raise it to keep grazing ground farther out.
   double max_depth_jump_fraction = 0.1;
-  bool subpixel = true;  ///< false: always the nearest pixel (step 2)
+  bool subpixel = true;  ///< false: always the nearest pixel
   /// Correspondence weight = inverse relative variance of the pair, assuming per-point noise
   /// sigma^2 ~ sigma_range^2 + (range * sigma_angle)^2 and reference = sigma_range / sigma_angle:
   ///   weight = 2 / ((1 + (r_prev / ref)^2) + (1 + (r_cur / ref)^2)),  1 at short range.

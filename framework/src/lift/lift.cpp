@@ -44,7 +44,9 @@ bool ranges_continuous(double a_m, double b_m, double max_jump_fraction) {
   return std::abs(a_m - b_m) <= max_jump_fraction * std::min(a_m, b_m);
 }
 
-/// Step 1 of lift.hpp: bilinear over the 2x2 neighbourhood, or nothing.
+/// Step 2 of lift.hpp: bilinear over the 2x2 pixel centres around (u, v), or nothing. The
+/// 2x2 is columns floor(u - 0.5) and +1, rows floor(v - 0.5) and +1 (clamped), which always
+/// contains the nearest pixel (floor(u), floor(v)).
 std::optional<LiftedPixel> interpolate_bilinear(const ScanGrid& g, double u_wrapped, double v,
                                                 const LiftOptions& options) {
   // Pixel centres sit at integer + 0.5: shift so that x, y are in centre units.
@@ -80,7 +82,8 @@ std::optional<LiftedPixel> interpolate_bilinear(const ScanGrid& g, double u_wrap
   return out;
 }
 
-/// Step 2 of lift.hpp: the nearest pixel unless invalid or at a depth edge.
+/// Step 1 of lift.hpp: the nearest pixel unless invalid or at a depth edge; the gate of
+/// step 2 too.
 LiftedPixel take_nearest_pixel(const ScanGrid& g, double u_wrapped, double v, const LiftOptions& options) {
   LiftedPixel out;
   const int row = static_cast<int>(std::floor(v));
@@ -119,9 +122,14 @@ LiftedPixel lift_on_grid(const ScanGrid& g, float u, float v, const LiftOptions&
   if (u_wrapped < 0.0) u_wrapped += g.width();
   if (u_wrapped >= g.width()) u_wrapped = 0.0;
 
-  std::optional<LiftedPixel> interpolated;
-  if (options.subpixel) interpolated = interpolate_bilinear(g, u_wrapped, v_d, options);
-  out = interpolated ? *interpolated : take_nearest_pixel(g, u_wrapped, v_d, options);
+  // The nearest pixel is always one of the 2x2 (see interpolate_bilinear), and its check runs
+  // on both paths: otherwise an edge pixel's own centre would be accepted (through a 2x2 that
+  // happens to lie on the object's side) or rejected depending on the side of the object.
+  out = take_nearest_pixel(g, u_wrapped, v_d, options);
+  if (out.outcome != LiftOutcome::lifted) return out;
+  if (options.subpixel) {
+    if (const auto interpolated = interpolate_bilinear(g, u_wrapped, v_d, options)) out = *interpolated;
+  }
   if (out.outcome == LiftOutcome::lifted && !(out.range_m >= options.min_range_m && out.range_m <= options.max_range_m))
     out.outcome = LiftOutcome::out_of_range;
   return out;

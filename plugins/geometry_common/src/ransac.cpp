@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <limits>
 
+#include <Eigen/Geometry>
+
 #include "lvo/geometry/umeyama.hpp"
 
 namespace lvo::geometry {
@@ -134,6 +136,7 @@ void RigidRansac::estimate(const PointPairs& pairs, const std::optional<RigidMot
   result.message.clear();
   result.inliers.clear();
   result.iterations = 0;
+  result.best_iteration = 0;
   result.hint_was_best = false;
   result.T_prev_cur = RigidMotion{};
 
@@ -169,6 +172,7 @@ void RigidRansac::estimate(const PointPairs& pairs, const std::optional<RigidMot
     best = s;
     have_model = true;
     result.T_prev_cur = *model;
+    result.best_iteration = result.iterations;
     result.hint_was_best = false;
     needed = required_iterations(best.inliers / n_usable, options_.confidence, options_.max_iterations);
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 
 namespace lvo::geometry {

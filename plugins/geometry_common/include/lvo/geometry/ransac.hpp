@@ -37,6 +37,7 @@ struct RansacResult {
   RigidMotion T_prev_cur;         ///< model the inliers agree with (status ok)
   std::vector<uint32_t> inliers;  ///< ascending; reuse the result object to reuse its capacity
   uint32_t iterations = 0;        ///< random minimal samples drawn (the hint is not counted)
+  uint32_t best_iteration = 0;    ///< 1-based sample that gave the best hypothesis (0: the hint)
   std::size_t usable = 0;         ///< correspondences with finite coordinates
   bool hint_was_best = false;     ///< the motion hint beat every random sample
 };
