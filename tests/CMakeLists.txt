@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 # Helpers every test binary shares (locating ../shared/data, temp dirs, running the CLI).
-add_library(lvo_test_support STATIC support/test_data.cpp)
+add_library(lvo_test_support STATIC support/test_data.cpp support/synthetic_scan.cpp)
 target_include_directories(lvo_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lvo_test_support PUBLIC GTest::gtest lvo_framework PRIVATE lvo_warnings)
 target_compile_definitions(lvo_test_support PRIVATE
