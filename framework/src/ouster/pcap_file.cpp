@@ -28,6 +28,12 @@ uint32_t le32(const uint8_t* p) {
   return (uint32_t{p[3]} << 24) | (uint32_t{p[2]} << 16) | (uint32_t{p[1]} << 8) | uint32_t{p[0]};
 }
 
+/// Counts a skipped record under `reason` and yields "no datagram".
+std::nullopt_t skip(uint64_t& reason) {
+  ++reason;
+  return std::nullopt;
+}
+
 }  // namespace
 
 CaptureMagic detect_capture_magic(const uint8_t* bytes, std::size_t size) {
@@ -114,7 +120,7 @@ std::optional<UdpDatagram> PcapFile::parse_frame(const std::vector<uint8_t>& fra
   uint32_t ethertype = 0x0800;
   switch (link_type_) {
     case kLinkEthernet:
-      if (n < 14) return ++stats_.malformed, std::nullopt;
+      if (n < 14) return skip(stats_.malformed);
       ethertype = be16(p + 12);
       ip = 14;
       while ((ethertype == 0x8100 || ethertype == 0x88A8) && ip + 4 <= n) {  // VLAN tags
@@ -123,17 +129,17 @@ std::optional<UdpDatagram> PcapFile::parse_frame(const std::vector<uint8_t>& fra
       }
       break;
     case kLinkLinuxSll:
-      if (n < 16) return ++stats_.malformed, std::nullopt;
+      if (n < 16) return skip(stats_.malformed);
       ethertype = be16(p + 14);
       ip = 16;
       break;
     case kLinkLinuxSll2:
-      if (n < 20) return ++stats_.malformed, std::nullopt;
+      if (n < 20) return skip(stats_.malformed);
       ethertype = be16(p);
       ip = 20;
       break;
     case kLinkNull: {
-      if (n < 4) return ++stats_.malformed, std::nullopt;
+      if (n < 4) return skip(stats_.malformed);
       const uint32_t family = le32(p) == 2 || be32(p) == 2 ? 2 : 0;  // AF_INET in host byte order
       ethertype = family == 2 ? 0x0800 : 0;
       ip = 4;
@@ -142,11 +148,11 @@ std::optional<UdpDatagram> PcapFile::parse_frame(const std::vector<uint8_t>& fra
     default:  // raw IPv4
       break;
   }
-  if (ethertype != 0x0800 || ip + 20 > n || (p[ip] >> 4) != 4) return ++stats_.non_ipv4, std::nullopt;
+  if (ethertype != 0x0800 || ip + 20 > n || (p[ip] >> 4) != 4) return skip(stats_.non_ipv4);
   const std::size_t ihl = static_cast<std::size_t>(p[ip] & 0x0F) * 4;
   const std::size_t total = be16(p + ip + 2);
-  if (ihl < 20 || total < ihl) return ++stats_.malformed, std::nullopt;
-  if (ip + total > n) return ++stats_.malformed, std::nullopt;  // cut by the snap length
+  if (ihl < 20 || total < ihl) return skip(stats_.malformed);
+  if (ip + total > n) return skip(stats_.malformed);  // cut by the snap length
   const uint16_t flags_offset = be16(p + ip + 6);
   const bool more = flags_offset & 0x2000;
   const uint32_t frag_offset = uint32_t{flags_offset & 0x1FFFu} * 8;
@@ -163,10 +169,10 @@ std::optional<UdpDatagram> PcapFile::parse_frame(const std::vector<uint8_t>& fra
     joined = std::move(*whole);
     body = joined;
   }
-  if (protocol != 17) return ++stats_.non_udp, std::nullopt;
-  if (body.size() < 8) return ++stats_.malformed, std::nullopt;
+  if (protocol != 17) return skip(stats_.non_udp);
+  if (body.size() < 8) return skip(stats_.malformed);
   const std::size_t udp_len = be16(body.data() + 4);
-  if (udp_len < 8 || udp_len > body.size()) return ++stats_.malformed, std::nullopt;
+  if (udp_len < 8 || udp_len > body.size()) return skip(stats_.malformed);
   UdpDatagram d;
   d.timestamp_ns = timestamp_ns;
   d.src_ip = src;

@@ -31,7 +31,13 @@ std::optional<RawFrame> PcapScanSource::next_raw() {
       break;
     }
     // Port 0 in metadata means "not recorded": rely on size and init_id alone.
-    if (sensor_->udp_port_lidar != 0 && datagram->dst_port != sensor_->udp_port_lidar) continue;
+    if (sensor_->udp_port_lidar != 0 && datagram->dst_port != sensor_->udp_port_lidar) {
+      if (datagram->payload.size() == batcher_.decoder().format().packet_bytes()) {
+        ++right_size_other_port_;
+        other_port_ = datagram->dst_port;
+      }
+      continue;
+    }
     ++lidar_datagrams_;
     if (!batcher_.add_packet(datagram->payload, ready_) &&
         datagram->payload.size() != batcher_.decoder().format().packet_bytes()) {
@@ -64,6 +70,10 @@ void PcapScanSource::report_end() {
                  b.packets_wrong_init_id ? fmt::format(" ({} had init_id {} instead of {})", b.packets_wrong_init_id,
                                                        b.last_foreign_init_id, sensor_->initialization_id)
                                          : std::string());
+    if (right_size_other_port_ > 0)
+      spdlog::warn("{}: {} datagrams of exactly that size went to port {}; if they are this sensor's, the "
+                   "metadata's udp_port_lidar ({}) does not match the recording",
+                   name, right_size_other_port_, other_port_, sensor_->udp_port_lidar);
   }
   const auto& p = pcap_.stats();
   spdlog::debug("{}: {} records, {} fragments -> {} datagrams, {} lidar packets, {} frames ({} dropped)", name,

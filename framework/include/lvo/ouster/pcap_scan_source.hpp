@@ -42,6 +42,8 @@ class PcapScanSource : public ScanSource {
   uint64_t lidar_datagrams_ = 0;
   uint64_t wrong_size_ = 0;
   std::size_t last_wrong_size_ = 0;
+  uint64_t right_size_other_port_ = 0;  ///< lidar-sized datagrams on another port (for the hint)
+  uint16_t other_port_ = 0;
 };
 
 }  // namespace lvo::ouster
