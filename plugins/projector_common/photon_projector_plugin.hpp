@@ -16,7 +16,7 @@ class PhotonProjectorPlugin : public lvo::sdk::Projector {
   static std::vector<lvo::sdk::ParamSpec> parameters() { return photon_projector_param_specs(kChannel); }
 
   explicit PhotonProjectorPlugin(const lvo::sdk::Params& params)
-      : impl_(make_checked<PhotonProjector>(kChannel, photon_projector_config(params, kChannel))) {}
+      : impl_(make_photon_projector(params, kChannel)) {}
 
   void project(const lvo_scan_view& scan, lvo_image_view& image, lvo_image_view& mask) override {
     const ProjectedImage& result = impl_.project(scan);

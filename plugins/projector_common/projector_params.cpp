@@ -1,5 +1,7 @@
 #include "projector_params.hpp"
 
+#include <stdexcept>
+
 namespace lvo::image {
 
 using lvo::sdk::ParamSpec;
@@ -87,6 +89,24 @@ RangeProjectorConfig range_projector_config(const lvo::sdk::Params& p) {
     throw lvo::sdk::BadParameter("max_range_m must be larger than min_range_m");
   c.tone = tone_config(p);
   return c;
+}
+
+PhotonProjector make_photon_projector(const lvo::sdk::Params& params, PhotonChannel channel) {
+  const PhotonProjectorConfig config = photon_projector_config(params, channel);
+  try {
+    return PhotonProjector(channel, config);
+  } catch (const std::invalid_argument& e) {
+    throw lvo::sdk::BadParameter(e.what());
+  }
+}
+
+RangeProjector make_range_projector(const lvo::sdk::Params& params) {
+  const RangeProjectorConfig config = range_projector_config(params);
+  try {
+    return RangeProjector(config);
+  } catch (const std::invalid_argument& e) {
+    throw lvo::sdk::BadParameter(e.what());
+  }
 }
 
 }  // namespace lvo::image

@@ -1,7 +1,6 @@
 #pragma once
 // Parameter schemas of the four projectors and their translation into algorithm configs. Shared
 // so that every projector names and bounds the same knob the same way.
-#include <utility>
 #include <vector>
 
 #include "lvo/sdk/plugin.hpp"
@@ -16,14 +15,9 @@ PhotonProjectorConfig photon_projector_config(const lvo::sdk::Params& params, Ph
 std::vector<lvo::sdk::ParamSpec> range_projector_param_specs();
 RangeProjectorConfig range_projector_config(const lvo::sdk::Params& params);
 
-/// Builds an algorithm object, reporting a config it rejects as BadParameter.
-template <class T, class... Args>
-T make_checked(Args&&... args) {
-  try {
-    return T(std::forward<Args>(args)...);
-  } catch (const std::invalid_argument& e) {
-    throw lvo::sdk::BadParameter(e.what());
-  }
-}
+/// The projectors exactly as the plugins build them from their parameters (BadParameter if the
+/// algorithm rejects the combination).
+PhotonProjector make_photon_projector(const lvo::sdk::Params& params, PhotonChannel channel);
+RangeProjector make_range_projector(const lvo::sdk::Params& params);
 
 }  // namespace lvo::image

@@ -38,13 +38,15 @@ cv::Mat clahe_wrapped(const cv::Mat& image_u8, double clip_limit, int tile_px) {
   CV_Assert(image_u8.type() == CV_8UC1);
   if (tile_px < 1) throw std::invalid_argument("CLAHE: tile size must be >= 1 px");
   if (image_u8.empty()) return image_u8.clone();
-  // One tile of wrapped columns each side: the tiles at the seam then see their true neighbours.
-  const int band = std::min(tile_px, image_u8.cols);
+  // Columns are split into n tiles of width W/n; one tile's worth of wrapped columns is added on
+  // each side. When n divides W the padded tile grid is periodic with period W, so the output is
+  // continuous across the seam (a pixel and its copy on the other side get the same LUTs).
+  const int tiles_x = std::max(1, static_cast<int>(std::lround(static_cast<double>(image_u8.cols) / tile_px)));
+  const int tiles_y = std::max(1, static_cast<int>(std::lround(static_cast<double>(image_u8.rows) / tile_px)));
+  const int band = (image_u8.cols + tiles_x - 1) / tiles_x;
   cv::Mat padded;
   cv::copyMakeBorder(image_u8, padded, 0, 0, band, band, cv::BORDER_WRAP);
-  const int tiles_x = std::max(1, static_cast<int>(std::lround(static_cast<double>(padded.cols) / tile_px)));
-  const int tiles_y = std::max(1, static_cast<int>(std::lround(static_cast<double>(padded.rows) / tile_px)));
-  cv::Ptr<cv::CLAHE> clahe = cv::createCLAHE(clip_limit, cv::Size(tiles_x, tiles_y));
+  cv::Ptr<cv::CLAHE> clahe = cv::createCLAHE(clip_limit, cv::Size(tiles_x + 2, tiles_y));
   cv::Mat equalised;
   clahe->apply(padded, equalised);
   return equalised(cv::Rect(band, 0, image_u8.cols, image_u8.rows)).clone();

@@ -13,12 +13,12 @@ struct ToneConfig {
   int clahe_tile_px = 32;      ///< CLAHE tile edge in pixels (tiles are square whatever the image aspect)
 };
 
-/// x in [0, 1] (CV_32F) -> round(255 * x^gamma) as CV_8U, then CLAHE if enabled. CLAHE runs on
-/// an image extended by one tile on each side with columns from the opposite edge, so its
-/// tiles wrap around the 360-degree seam like the scan does.
+/// x in [0, 1] (CV_32F) -> round(255 * x^gamma) as CV_8U, then CLAHE if enabled.
 cv::Mat tone_map_to_u8(const cv::Mat& unit_image, const ToneConfig& config);
 
-/// CLAHE on a U8 image whose columns wrap around (column 0 follows column W-1).
+/// CLAHE on a U8 image whose columns wrap around (column 0 follows column W-1): it runs on the
+/// image extended by one tile of columns from the opposite edge on each side, so tiles at the
+/// seam see their true neighbours; exactly seam-continuous when the tile count divides W.
 cv::Mat clahe_wrapped(const cv::Mat& image_u8, double clip_limit, int tile_px);
 
 }  // namespace lvo::image

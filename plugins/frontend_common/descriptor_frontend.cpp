@@ -1,0 +1,114 @@
+#include "descriptor_frontend.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/video/tracking.hpp>
+
+#include "grid_bucketing.hpp"
+#include "wrap_padding.hpp"
+
+namespace lvo::image {
+
+namespace {
+
+constexpr int kRefineWindowPx = 11;      // LK window for the refinement, level-0 pixels
+constexpr double kMaxRefineStepPx = 2.0;  // more than the coarsest level's quantisation: not the same patch
+
+// Detectors report keypoints on their pyramid level's grid: at level l positions are quantised
+// to scale^l pixels, so a match's displacement can be off by more than a pixel. One Lucas-Kanade
+// solve per match, started at the matched position, moves cur to where prev's patch really is
+// (sub-pixel). Matches LK cannot confirm nearby keep their detected positions.
+void refine_matches(const PaddedFrame& prev, const PaddedFrame& cur, const cv::Mat& cur_mask,
+                    std::vector<PixelMatch>& matches) {
+  if (matches.empty()) return;
+  std::vector<cv::Point2f> p0, p1;
+  for (const PixelMatch& m : matches) {
+    p0.push_back(prev.to_padded(m.prev));
+    p1.push_back(cur.to_padded(m.cur));
+  }
+  const std::vector<cv::Point2f> detected = p1;
+  std::vector<uint8_t> ok;
+  std::vector<float> err;
+  const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.01);
+  cv::calcOpticalFlowPyrLK(prev.image, cur.image, p0, p1, ok, err, cv::Size(kRefineWindowPx, kRefineWindowPx), 1,
+                           stop, cv::OPTFLOW_USE_INITIAL_FLOW);
+  for (size_t i = 0; i < matches.size(); ++i) {
+    const cv::Point2f refined = cur.to_original(p1[i]);
+    if (ok[i] && cv::norm(p1[i] - detected[i]) <= kMaxRefineStepPx && usable_at(cur_mask, refined))
+      matches[i].cur = refined;
+  }
+}
+
+}  // namespace
+
+DescriptorFrontend::DescriptorFrontend(cv::Ptr<cv::Feature2D> detector, int band_px,
+                                       const DescriptorFrontendConfig& config)
+    : detector_(std::move(detector)), band_px_(band_px), config_(config) {
+  if (!detector_) throw std::invalid_argument("descriptor frontend: no detector");
+  if (config_.max_features < 1 || config_.bucket_cell_px < 1 || config_.mask_erosion_px < 0 ||
+      config_.detect_oversample < 1)
+    throw std::invalid_argument("descriptor frontend: max_features, bucket_cell_px, detect_oversample >= 1, "
+                                "mask_erosion_px >= 0");
+}
+
+void DescriptorFrontend::reset() {
+  cached_.reset();
+  matches_.clear();
+  num_prev_ = num_cur_ = frames_detected_ = 0;
+}
+
+const std::vector<PixelMatch>& DescriptorFrontend::match(const FrameImage& prev, const FrameImage& cur) {
+  require_same_size(prev, cur);
+  const DescribedFrame p = described(prev);
+  const DescribedFrame c = prev.id == cur.id ? p : described(cur);
+  cached_ = c;
+  num_prev_ = p.features.keypoints.size();
+  num_cur_ = c.features.keypoints.size();
+  matches_ = match_features(p.features, c.features, config_.matching, cur.image.cols);
+  if (config_.subpixel) refine_matches(p.padded, c.padded, c.mask, matches_);
+  return matches_;
+}
+
+FeatureSet DescriptorFrontend::detect_and_describe(const FrameImage& frame) { return describe(frame).features; }
+
+DescriptorFrontend::DescribedFrame DescriptorFrontend::described(const FrameImage& frame) {
+  if (cached_ && cached_->id == frame.id && cached_->padded.width == frame.image.cols &&
+      cached_->padded.height == frame.image.rows)
+    return *cached_;
+  return describe(frame);
+}
+
+DescriptorFrontend::DescribedFrame DescriptorFrontend::describe(const FrameImage& frame) {
+  ++frames_detected_;
+  DescribedFrame out;
+  out.id = frame.id;
+  out.padded.width = frame.image.cols;
+  out.padded.height = frame.image.rows;
+  out.mask = frame.mask;
+  if (frame.image.empty()) return out;
+  const cv::Mat pickable = erode_mask_wrapped(frame.mask, config_.mask_erosion_px);
+  if (cv::countNonZero(pickable) == 0) return out;
+  out.padded = pad_for_wrap(frame.image, pickable, band_px_, band_px_);
+  const PaddedFrame& padded = out.padded;
+
+  // 1. Detect on the padded image, centres restricted to usable pixels of the original area.
+  std::vector<cv::KeyPoint> detected;
+  detector_->detect(padded.image, detected, padded.pick_mask);
+  // 2. Spread: round-robin over grid cells (in original coordinates). Detectors that refine
+  //    positions (BRISK) may have moved a point off the pixel the mask allowed.
+  for (cv::KeyPoint& k : detected) k.pt = padded.to_original(k.pt);
+  std::erase_if(detected, [&](const cv::KeyPoint& k) { return !usable_at(pickable, k.pt); });
+  std::vector<cv::KeyPoint> kept;
+  for (int i : bucket_select(detected, frame.image.size(), config_.bucket_cell_px, config_.max_features))
+    kept.push_back(detected[static_cast<size_t>(i)]);
+  // 3. Describe on the padded image, so patches at the seam see the other side of it.
+  for (cv::KeyPoint& k : kept) k.pt = padded.to_padded(k.pt);
+  detector_->compute(padded.image, kept, out.features.descriptors);
+  for (cv::KeyPoint& k : kept) k.pt = padded.to_original(k.pt);
+  out.features.keypoints = std::move(kept);
+  return out;
+}
+
+}  // namespace lvo::image

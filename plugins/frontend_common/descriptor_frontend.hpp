@@ -1,0 +1,61 @@
+#pragma once
+// The orb / brisk frontend: detect on valid pixels of a wrap-padded image, bucket, describe,
+// match. Per-frame features are cached under frame_id, so in a sequence (f1,f2), (f2,f3), ...
+// each frame is detected once: the previous call's cur is this call's prev.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <opencv2/features2d.hpp>
+
+#include "descriptor_matching.hpp"
+#include "frame_input.hpp"
+#include "wrap_padding.hpp"
+
+namespace lvo::image {
+
+struct DescriptorFrontendConfig {
+  int max_features = 1000;   ///< features kept per frame after bucketing
+  int detect_oversample = 4;  ///< the detector proposes this many times max_features before bucketing
+  int bucket_cell_px = 32;   ///< square bucketing cell
+  int mask_erosion_px = 1;   ///< keypoints keep this distance from invalid pixels (their black holes make fake corners)
+  bool subpixel = true;      ///< refine each match's cur position with one Lucas-Kanade solve
+  MatchingConfig matching;
+};
+
+class DescriptorFrontend {
+ public:
+  /// `band_px`: wrap/mirror band the detector needs (see feature_detectors.hpp).
+  DescriptorFrontend(cv::Ptr<cv::Feature2D> detector, int band_px, const DescriptorFrontendConfig& config);
+
+  /// Correspondences prev -> cur, valid until the next call.
+  const std::vector<PixelMatch>& match(const FrameImage& prev, const FrameImage& cur);
+  void reset();
+
+  /// Features of one frame (detected and described, original-image coordinates).
+  FeatureSet detect_and_describe(const FrameImage& frame);
+
+  size_t num_features_prev() const { return num_prev_; }
+  size_t num_features_cur() const { return num_cur_; }
+  /// How many frames went through the detector since construction/reset (cache diagnostics).
+  size_t frames_detected() const { return frames_detected_; }
+
+ private:
+  struct DescribedFrame {
+    uint64_t id = 0;
+    FeatureSet features;
+    PaddedFrame padded;  // kept for the sub-pixel refinement of matches
+    cv::Mat mask;        // the frame's usable pixels: refined positions must stay on them
+  };
+  DescribedFrame describe(const FrameImage& frame);
+  DescribedFrame described(const FrameImage& frame);  // from the cache when frame.id is the last cur
+
+  cv::Ptr<cv::Feature2D> detector_;
+  int band_px_;
+  DescriptorFrontendConfig config_;
+  std::optional<DescribedFrame> cached_;
+  std::vector<PixelMatch> matches_;
+  size_t num_prev_ = 0, num_cur_ = 0, frames_detected_ = 0;
+};
+
+}  // namespace lvo::image

@@ -1,0 +1,29 @@
+#pragma once
+// Binary-descriptor matching between two frames: Hamming kNN with Lowe's ratio test, mutual
+// (cross) check and an optional image-space displacement gate that respects the seam.
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "pixel_match.hpp"
+
+namespace lvo::image {
+
+/// Keypoints in original-image coordinates (x in [-0.5, W-0.5)) and one descriptor row each.
+struct FeatureSet {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;  ///< CV_8U, keypoints.size() rows
+};
+
+struct MatchingConfig {
+  double ratio = 0.8;        ///< accept if best < ratio * second best; >= 1 disables the test
+  bool cross_check = true;   ///< also require prev to be cur's best match
+  double max_displacement_px = 0.0;  ///< > 0: candidates farther apart (circular in x) are never considered
+};
+
+/// Matches prev -> cur. Score = 1 - best / second best (ratio margin), or 1 - best / bits when
+/// there is no second candidate. `width` is the image width (for the circular gate).
+std::vector<PixelMatch> match_features(const FeatureSet& prev, const FeatureSet& cur, const MatchingConfig& config,
+                                       int width);
+
+}  // namespace lvo::image

@@ -1,0 +1,37 @@
+#include "feature_detectors.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace lvo::image {
+
+cv::Ptr<cv::Feature2D> make_orb(const OrbConfig& c, int max_detections) {
+  if (c.patch_size_px < 3 || c.n_levels < 1 || c.scale_factor <= 1.0 || c.fast_threshold < 1)
+    throw std::invalid_argument("ORB: patch_size_px >= 3, n_levels >= 1, scale_factor > 1, fast_threshold >= 1");
+  // edgeThreshold = patchSize as OpenCV recommends: keypoints keep a full patch at every level.
+  return cv::ORB::create(std::max(1, max_detections), static_cast<float>(c.scale_factor), c.n_levels, c.patch_size_px,
+                         0, 2, cv::ORB::HARRIS_SCORE, c.patch_size_px, c.fast_threshold);
+}
+
+int orb_band_px(const OrbConfig& c) {
+  // OpenCV drops keypoints within edgeThreshold of each level's border and samples the
+  // (rotated) patch up to sqrt(2) * patch/2 away; at level L that is scale^L level-0 pixels.
+  const double support = std::max(static_cast<double>(c.patch_size_px), std::ceil(c.patch_size_px / 2.0 * std::sqrt(2.0)));
+  return static_cast<int>(std::ceil(support * std::pow(c.scale_factor, c.n_levels - 1))) + 2;
+}
+
+cv::Ptr<cv::Feature2D> make_brisk(const BriskConfig& c) {
+  if (c.threshold < 1 || c.n_octaves < 0 || c.pattern_scale <= 0)
+    throw std::invalid_argument("BRISK: threshold >= 1, n_octaves >= 0, pattern_scale > 0");
+  return cv::BRISK::create(c.threshold, c.n_octaves, static_cast<float>(c.pattern_scale));
+}
+
+int brisk_band_px(const BriskConfig& c) {
+  // OpenCV's BRISK drops keypoints (already in detect(), which computes orientations) whose
+  // sampling pattern would leave the image: a border of about 2 * 0.9 * size * pattern_scale,
+  // with keypoint sizes up to 12 * 1.5 * 2^(octaves - 1) (12 for a single scale).
+  const double largest_size = c.n_octaves == 0 ? 12.0 : 18.0 * std::pow(2.0, c.n_octaves - 1);
+  return static_cast<int>(std::ceil(1.8 * largest_size * c.pattern_scale)) + 2;
+}
+
+}  // namespace lvo::image

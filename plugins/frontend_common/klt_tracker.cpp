@@ -1,0 +1,155 @@
+#include "klt_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include "grid_bucketing.hpp"
+
+namespace lvo::image {
+
+namespace {
+
+// A filled disc on a W-periodic occupancy image: drawn at x and at x -+ W so it wraps.
+void draw_wrapped_disc(cv::Mat& occupancy, cv::Point2f p, double radius) {
+  const int r = std::max(0, static_cast<int>(std::lround(radius)));
+  const int y = static_cast<int>(std::lround(p.y));
+  for (int shift : {-occupancy.cols, 0, occupancy.cols})
+    cv::circle(occupancy, {static_cast<int>(std::lround(p.x)) + shift, y}, r, cv::Scalar(255), cv::FILLED);
+}
+
+
+}  // namespace
+
+KltTracker::KltTracker(const KltConfig& config) : config_(config) {
+  if (config_.max_tracks < 1 || config_.min_tracks < 0 || config_.min_tracks > config_.max_tracks)
+    throw std::invalid_argument("KLT: need 0 <= min_tracks <= max_tracks and max_tracks >= 1");
+  if (config_.win_size_px < 3 || config_.pyramid_levels < 0 || config_.max_iterations < 1)
+    throw std::invalid_argument("KLT: win_size_px >= 3, pyramid_levels >= 0, max_iterations >= 1");
+  if (!(config_.fb_max_error_px > 0) || !(config_.min_distance_px > 0) || !(config_.quality_level > 0) ||
+      config_.bucket_cell_px < 1 || config_.mask_erosion_px < 0)
+    throw std::invalid_argument("KLT: fb_max_error_px, min_distance_px, quality_level > 0; bucket_cell_px >= 1");
+}
+
+void KltTracker::reset() {
+  tracks_.clear();
+  tracks_frame_id_.reset();
+  cached_pyramid_.reset();
+  matches_.clear();
+  next_id_ = 0;
+  num_prev_ = detections_run_ = 0;
+}
+
+// LK can follow a point about half a window per level, doubling per level: the seam band must
+// hold that motion plus the window itself.
+int KltTracker::band_px() const { return (config_.win_size_px / 2 + 1) * (1 << config_.pyramid_levels) + config_.win_size_px; }
+
+const KltTracker::Pyramid& KltTracker::pyramid_of(const FrameImage& frame, std::optional<Pyramid>& slot) {
+  if (slot && slot->frame_id == frame.id && slot->padded.width == frame.image.cols &&
+      slot->padded.height == frame.image.rows)
+    return *slot;
+  Pyramid p;
+  p.frame_id = frame.id;
+  p.padded = pad_for_wrap(frame.image, frame.mask, band_px(), 0);
+  const cv::Size win(config_.win_size_px, config_.win_size_px);
+  cv::buildOpticalFlowPyramid(p.padded.image, p.levels, win, config_.pyramid_levels);
+  slot = std::move(p);
+  return *slot;
+}
+
+const std::vector<PixelMatch>& KltTracker::match(const FrameImage& prev, const FrameImage& cur) {
+  require_same_size(prev, cur);
+  matches_.clear();
+  if (cur.image.empty()) {
+    reset();
+    return matches_;
+  }
+  // The cached pyramid is the last cur; if prev is that frame, it is prev's pyramid now.
+  std::optional<Pyramid> prev_slot = std::move(cached_pyramid_);
+  const Pyramid& prev_pyr = pyramid_of(prev, prev_slot);
+  const bool continues = tracks_frame_id_ && *tracks_frame_id_ == prev.id && tracks_size_ == prev.image.size();
+  if (!continues) start_tracks(prev, prev_pyr.padded);
+  num_prev_ = tracks_.size();
+
+  std::optional<Pyramid> cur_slot = prev.id == cur.id ? prev_slot : std::nullopt;
+  const Pyramid& cur_pyr = pyramid_of(cur, cur_slot);
+  track_into(cur, prev_pyr, cur_pyr);
+  drop_crowded_tracks(cur.image.cols, cur.image.rows);
+  if (static_cast<int>(tracks_.size()) < config_.min_tracks || tracks_.empty()) top_up(cur, cur_pyr.padded);
+
+  tracks_frame_id_ = cur.id;
+  tracks_size_ = cur.image.size();
+  cached_pyramid_ = std::move(cur_slot);
+  return matches_;
+}
+
+void KltTracker::start_tracks(const FrameImage& frame, const PaddedFrame& padded) {
+  tracks_.clear();
+  top_up(frame, padded);
+}
+
+void KltTracker::track_into(const FrameImage& cur, const Pyramid& prev_pyr, const Pyramid& cur_pyr) {
+  std::vector<Track> alive;
+  if (tracks_.empty()) {
+    tracks_ = alive;
+    return;
+  }
+  std::vector<cv::Point2f> p0, p1, back;
+  for (const Track& t : tracks_) p0.push_back(prev_pyr.padded.to_padded(t.pt));
+  std::vector<uint8_t> ok_fwd, ok_bwd;
+  std::vector<float> err;
+  const cv::Size win(config_.win_size_px, config_.win_size_px);
+  const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, config_.max_iterations, 0.01);
+  cv::calcOpticalFlowPyrLK(prev_pyr.levels, cur_pyr.levels, p0, p1, ok_fwd, err, win, config_.pyramid_levels, stop);
+  cv::calcOpticalFlowPyrLK(cur_pyr.levels, prev_pyr.levels, p1, back, ok_bwd, err, win, config_.pyramid_levels, stop);
+
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    if (!ok_fwd[i] || !ok_bwd[i]) continue;
+    const double fb = cv::norm(back[i] - p0[i]);
+    if (!(fb <= config_.fb_max_error_px)) continue;
+    const cv::Point2f pt = cur_pyr.padded.to_original(p1[i]);
+    if (!usable_at(cur.mask, pt)) continue;  // left the image vertically, or onto invalid pixels
+    alive.push_back({pt, tracks_[i].id, tracks_[i].age + 1});
+    matches_.push_back({tracks_[i].pt, pt, static_cast<float>(1.0 - fb / config_.fb_max_error_px)});
+  }
+  tracks_ = std::move(alive);
+}
+
+// Tracks that converged onto the same structure carry the same information twice; keep the
+// older one (longer history = better verified).
+void KltTracker::drop_crowded_tracks(int width, int height) {
+  std::stable_sort(tracks_.begin(), tracks_.end(), [](const Track& a, const Track& b) { return a.age > b.age; });
+  cv::Mat occupied = cv::Mat::zeros(height, width, CV_8UC1);
+  std::vector<Track> kept;
+  for (const Track& t : tracks_) {
+    if (usable_at(occupied, t.pt)) continue;
+    draw_wrapped_disc(occupied, t.pt, config_.min_distance_px / 2.0);
+    kept.push_back(t);
+  }
+  tracks_ = std::move(kept);
+}
+
+void KltTracker::top_up(const FrameImage& frame, const PaddedFrame& padded) {
+  const int wanted = config_.max_tracks - static_cast<int>(tracks_.size());
+  if (wanted <= 0 || padded.image.empty()) return;
+  ++detections_run_;
+  // Where new corners may go: usable, away from invalid pixels, away from existing tracks.
+  cv::Mat allowed = erode_mask_wrapped(frame.mask, config_.mask_erosion_px);
+  cv::Mat blocked = cv::Mat::zeros(allowed.size(), CV_8UC1);
+  for (const Track& t : tracks_) draw_wrapped_disc(blocked, t.pt, config_.min_distance_px);
+  allowed.setTo(0, blocked);
+  if (cv::countNonZero(allowed) == 0) return;
+  const PaddedFrame pick = pad_for_wrap(frame.image, allowed, padded.band_x, padded.band_y);
+  std::vector<cv::Point2f> corners;
+  std::vector<float> quality;
+  cv::goodFeaturesToTrack(pick.image, corners, 4 * wanted, config_.quality_level, config_.min_distance_px,
+                          pick.pick_mask, quality, 3, 3, false, 0.04);
+  for (cv::Point2f& c : corners) c = pick.to_original(c);
+  for (int i : bucket_select(corners, quality, frame.image.size(), config_.bucket_cell_px, wanted))
+    tracks_.push_back({corners[static_cast<size_t>(i)], next_id_++, 0});
+}
+
+}  // namespace lvo::image

@@ -1,0 +1,75 @@
+#pragma once
+// The klt frontend: pyramidal Lucas-Kanade tracking of corners that live across many frames.
+// Per call (prev, cur): continue the tracks of prev (if prev is the frame the tracks were left
+// in, else start afresh on prev), track them into cur on wrap-padded images, keep those that
+// pass the forward-backward check and land on usable pixels, and top up with new corners in cur
+// when fewer than min_tracks remain. New corners are born in cur and match from the next call.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "frame_input.hpp"
+#include "pixel_match.hpp"
+#include "wrap_padding.hpp"
+
+namespace lvo::image {
+
+struct KltConfig {
+  int max_tracks = 1000;          ///< top up to this many tracks
+  int min_tracks = 500;           ///< re-detect when fewer tracks survive
+  int win_size_px = 21;           ///< LK window edge at every pyramid level
+  int pyramid_levels = 3;         ///< LK pyramid levels above the full image
+  int max_iterations = 30;        ///< LK iterations per level
+  double fb_max_error_px = 0.5;   ///< forward-backward round trip must return within this distance
+  double min_distance_px = 8.0;   ///< new corners keep this distance from each other and from tracks
+  double quality_level = 0.01;    ///< GFTT: corner strength relative to the frame's strongest
+  int bucket_cell_px = 32;        ///< new corners are spread round-robin over such cells
+  int mask_erosion_px = 1;        ///< new corners keep this distance from invalid pixels
+};
+
+struct Track {
+  cv::Point2f pt;  ///< OpenCV pixel coordinates in the frame the tracks were left in, x in [-0.5, W-0.5)
+  uint64_t id = 0;
+  int age = 0;     ///< frames this track has been followed through (0 = born in this frame)
+};
+
+class KltTracker {
+ public:
+  explicit KltTracker(const KltConfig& config);
+
+  /// Correspondences prev -> cur (tracks alive in both), valid until the next call.
+  const std::vector<PixelMatch>& match(const FrameImage& prev, const FrameImage& cur);
+  void reset();
+
+  const std::vector<Track>& tracks() const { return tracks_; }  ///< tracks left in the last cur
+  size_t num_features_prev() const { return num_prev_; }
+  size_t num_features_cur() const { return tracks_.size(); }
+  size_t detections_run() const { return detections_run_; }  ///< corner detections since construction/reset
+
+ private:
+  struct Pyramid {
+    uint64_t frame_id = 0;
+    PaddedFrame padded;
+    std::vector<cv::Mat> levels;
+  };
+
+  int band_px() const;
+  const Pyramid& pyramid_of(const FrameImage& frame, std::optional<Pyramid>& slot);
+  void start_tracks(const FrameImage& frame, const PaddedFrame& padded);
+  void track_into(const FrameImage& cur, const Pyramid& prev_pyr, const Pyramid& cur_pyr);
+  void drop_crowded_tracks(int width, int height);
+  void top_up(const FrameImage& frame, const PaddedFrame& padded);
+
+  KltConfig config_;
+  std::vector<Track> tracks_;
+  std::optional<uint64_t> tracks_frame_id_;
+  cv::Size tracks_size_;
+  std::optional<Pyramid> cached_pyramid_;  // of the last cur: next call's prev
+  std::vector<PixelMatch> matches_;
+  uint64_t next_id_ = 0;
+  size_t num_prev_ = 0, detections_run_ = 0;
+};
+
+}  // namespace lvo::image

@@ -1,0 +1,2 @@
+lvo_add_plugin(frontend_klt SOURCES klt_frontend_plugin.cpp
+  LIBRARIES lvo_warnings lvo_frontend_common opencv_core opencv_imgproc opencv_features2d opencv_video)
