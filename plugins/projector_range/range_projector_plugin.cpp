@@ -19,7 +19,7 @@ class RangeProjectorPlugin final : public lvo::sdk::Projector {
   static std::vector<lvo::sdk::ParamSpec> parameters() { return lvo::image::range_projector_param_specs(); }
 
   explicit RangeProjectorPlugin(const lvo::sdk::Params& params)
-      : impl_(lvo::image::make_checked<lvo::image::RangeProjector>(lvo::image::range_projector_config(params))) {}
+      : impl_(lvo::image::make_range_projector(params)) {}
 
   void project(const lvo_scan_view& scan, lvo_image_view& image, lvo_image_view& mask) override {
     const lvo::image::ProjectedImage& result = impl_.project(scan);
