@@ -16,10 +16,15 @@ std::string format_number(double v) {
   return os.str();
 }
 
+std::string bound_text(double v, lvo_param_type type) {
+  if (type == LVO_PARAM_INT && std::isfinite(v) && std::abs(v) < 9e18) return std::to_string(static_cast<long long>(v));
+  return format_number(v);
+}
+
 std::string bounds_text(const host::ParamInfo& p) {
   const bool lo = std::isfinite(p.min_value), hi = std::isfinite(p.max_value);
   if (!lo && !hi) return "";
-  return " in [" + (lo ? format_number(p.min_value) : "-inf") + ", " + (hi ? format_number(p.max_value) : "inf") + "]";
+  return " in [" + (lo ? bound_text(p.min_value, p.type) : "-inf") + ", " + (hi ? bound_text(p.max_value, p.type) : "inf") + "]";
 }
 
 bool parse_int(const std::string& s, int64_t& out) {
