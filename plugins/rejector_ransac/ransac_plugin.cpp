@@ -8,6 +8,7 @@
 
 #include "lvo/geometry/abi_points.hpp"
 #include "lvo/geometry/ransac.hpp"
+#include "lvo/sdk/eigen.hpp"
 #include "lvo/sdk/plugin.hpp"
 
 namespace {
@@ -55,7 +56,7 @@ class RansacRejector final : public lvo::sdk::OutlierRejector {
     out.indices = result_.inliers.data();
     out.count = result_.inliers.size();
     out.has_model = 1;
-    lvo::geometry::matrix_to_row_major(result_.T_prev_cur.matrix(), out.T_prev_cur);
+    lvo::sdk::to_array(result_.T_prev_cur.matrix(), out.T_prev_cur);
   }
 
  private:
@@ -85,7 +86,7 @@ class RansacRejector final : public lvo::sdk::OutlierRejector {
     if (!LVO_HAS_FIELD(&input, lvo_reject_input, hint) || input.hint == nullptr) return std::nullopt;
     const lvo_motion_hint& h = *input.hint;
     if (!LVO_HAS_FIELD(&h, lvo_motion_hint, T_prev_cur) || h.has_prediction == 0) return std::nullopt;
-    const Eigen::Matrix4d T = lvo::geometry::matrix_from_row_major(h.T_prev_cur);
+    const Eigen::Matrix4d T = lvo::sdk::to_matrix(h.T_prev_cur);
     if (!T.allFinite()) return std::nullopt;
     return lvo::geometry::RigidMotion::from_matrix(T);
   }

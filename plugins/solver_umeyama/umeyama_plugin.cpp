@@ -13,6 +13,7 @@
 #include "lvo/geometry/abi_points.hpp"
 #include "lvo/geometry/robust_refine.hpp"
 #include "lvo/geometry/umeyama.hpp"
+#include "lvo/sdk/eigen.hpp"
 #include "lvo/sdk/plugin.hpp"
 
 namespace {
@@ -57,7 +58,7 @@ class UmeyamaSolver final : public lvo::sdk::PoseSolver {
       throw lvo::sdk::InsufficientData("umeyama: " + *reason);
     lvo::geometry::RigidMotion T = fit.T_prev_cur;
     if (refine_.max_iterations > 0) T = lvo::geometry::refine_levenberg_marquardt(pairs, subset_, T, refine_);
-    lvo::geometry::matrix_to_row_major(T.matrix(), out.T_prev_cur);
+    lvo::sdk::to_array(T.matrix(), out.T_prev_cur);
     out.rmse_m = lvo::geometry::rmse_m(pairs, subset_, T);
   }
 

@@ -4,4 +4,4 @@ add_executable(lvo_geometry_tests ${LVO_GEOMETRY_TEST_SOURCES})
 target_link_libraries(lvo_geometry_tests PRIVATE lvo_geometry_common lvo_framework lvo_test_support
                       GTest::gtest_main Eigen3::Eigen lvo_warnings)
 include(GoogleTest)
-gtest_discover_tests(lvo_geometry_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(lvo_geometry_tests TEST_PREFIX "geometry." DISCOVERY_TIMEOUT 60)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "lvo/geometry/ransac.hpp"
 #include "synthetic_pairs.hpp"
@@ -46,7 +47,10 @@ TEST_P(RansacOutlierFraction, RecoversTheMotionAndFlagsExactlyTheOutliers) {
   EXPECT_EQ(result.usable, s.size());
 }
 
-INSTANTIATE_TEST_SUITE_P(Fractions, RansacOutlierFraction, ::testing::Values(0.3, 0.6, 0.8));
+INSTANTIATE_TEST_SUITE_P(Fractions, RansacOutlierFraction, ::testing::Values(0.3, 0.6, 0.8),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                           return "outliers_" + std::to_string(std::lround(100 * info.param)) + "pct";
+                         });
 
 TEST(Ransac, SameSeedSameResultRegardlessOfHistory) {
   std::mt19937_64 rng(200);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
 
 #include <Eigen/LU>
 
@@ -59,7 +60,10 @@ TEST_P(RobustRefineKernel, ReducesTheErrorOfTheClosedFormUnderOutliers) {
   EXPECT_NEAR(refined.R_prev_cur.determinant(), 1.0, 1e-12);
 }
 
-INSTANTIATE_TEST_SUITE_P(Kernels, RobustRefineKernel, ::testing::Values(RobustKernel::huber, RobustKernel::cauchy));
+INSTANTIATE_TEST_SUITE_P(Kernels, RobustRefineKernel, ::testing::Values(RobustKernel::huber, RobustKernel::cauchy),
+                         [](const ::testing::TestParamInfo<RobustKernel>& info) {
+                           return std::string(info.param == RobustKernel::huber ? "huber" : "cauchy");
+                         });
 
 TEST(RobustRefine, WithoutKernelConvergesToTheClosedFormFromAPerturbedStart) {
   // Gauss-Newton on the plain L2 cost must land on Umeyama's global optimum: checks the

@@ -11,16 +11,6 @@
 
 namespace lvo::geometry {
 
-/// 16 row-major doubles (abi.h) <-> 4x4. Local because lvo/sdk/eigen.hpp's to_array does not
-/// compile (`Map<...>(T) = M;` parses as a declaration of a variable T).
-inline Eigen::Matrix4d matrix_from_row_major(const double T[16]) {
-  return Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(T);
-}
-inline void matrix_to_row_major(const Eigen::Matrix4d& M, double T[16]) {
-  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> out(T);
-  out = M;
-}
-
 /// Owns copies of the points of one call; reuse the object so its capacity is reused.
 class AbiPointBuffer {
  public:
