@@ -123,14 +123,18 @@ struct Mapper {
   }
 };
 
+/// Enough digits to tell neighbouring ticks apart: decimals from the step, or significant
+/// digits from magnitude / step when fixed notation would get too long.
 std::string tick_label(double v, double step) {
-  char buf[32];
+  char buf[40];
   if (std::abs(v) < step * 1e-6) v = 0;  // never "-0"
-  if (std::abs(v) >= 1e6 || step < 1e-5) {
-    std::snprintf(buf, sizeof(buf), "%.3g", v);
+  const int decimals = static_cast<int>(-std::floor(std::log10(step) + 1e-9));
+  if (std::abs(v) < 1e6 && decimals <= 5) {
+    std::snprintf(buf, sizeof(buf), "%.*f", std::max(0, decimals), v);
   } else {
-    const int decimals = std::clamp(static_cast<int>(-std::floor(std::log10(step) + 1e-9)), 0, 6);
-    std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+    const double magnitude = std::max(std::abs(v), step);
+    const int digits = std::clamp(static_cast<int>(std::floor(std::log10(magnitude)) + decimals) + 1, 1, 15);
+    std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
   }
   return buf;
 }
