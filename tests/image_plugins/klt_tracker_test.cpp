@@ -1,0 +1,113 @@
+// The klt frontend (as its plugin builds it, default parameters) on synthetic sequences with
+// known motion: sub-pixel accuracy, tracking across the seam, tracks living across frames,
+// dropping at invalid pixels, re-detection, restart on a sequence break.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "default_params.hpp"
+#include "frontend_params.hpp"
+#include "synthetic_scene.hpp"
+
+namespace {
+
+using namespace lvo::image;
+using lvo::test::DefaultParams;
+using lvo::test::make_frame;
+using lvo::test::SyntheticScene;
+
+class KltTrackerTest : public ::testing::Test {
+ protected:
+  KltTracker make(std::map<std::string, double> overrides = {}) const {
+    DefaultParams p(klt_param_specs(), std::move(overrides));
+    return make_klt_tracker(p.params());
+  }
+  SyntheticScene scene_{{1024, 128, 5.0, 21}};
+};
+
+TEST_F(KltTrackerTest, SubPixelShiftIsMeasuredToATenthOfAPixel) {
+  KltTracker klt = make();
+  const auto& matches = klt.match(make_frame(1, scene_.render(0, 0, 1.0, 1)), make_frame(2, scene_.render(0.4, 0.3, 1.0, 2)));
+  const auto stats = lvo::test::displacement_stats(matches, 0.4, 0.3, 0.3, 1024);
+  EXPECT_GE(stats.total, 300u);
+  EXPECT_GT(stats.fraction(), 0.9) << stats.within << " / " << stats.total;
+  EXPECT_GT(lvo::test::displacement_stats(matches, 0.4, 0.3, 0.1, 1024).fraction(), 0.8);
+}
+
+TEST_F(KltTrackerTest, TracksAcrossTheSeam) {
+  KltTracker klt = make();
+  const double k = 9.0;
+  const auto& matches = klt.match(make_frame(1, scene_.render(0, 0, 1.0, 1)), make_frame(2, scene_.render(k, 0, 1.0, 2)));
+  const auto stats = lvo::test::displacement_stats(matches, k, 0.0, 0.3, 1024);
+  EXPECT_GE(stats.total, 300u);
+  EXPECT_GT(stats.fraction(), 0.9) << stats.within << " / " << stats.total;
+  EXPECT_GE(stats.across_seam, 3u) << "tracks moving from the last columns to the first must survive";
+  for (const PixelMatch& m : matches) {
+    EXPECT_GE(m.cur.x, -0.5f);
+    EXPECT_LT(m.cur.x, 1023.5f);
+  }
+}
+
+TEST_F(KltTrackerTest, TracksLiveAcrossManyFramesWithoutRedetection) {
+  KltTracker klt = make();
+  const double du = 2.5, dv = 0.2;
+  std::vector<FrameImage> frames;
+  for (int i = 0; i < 5; ++i)
+    frames.push_back(make_frame(static_cast<uint64_t>(10 + i), scene_.render(du * i, dv * i, 1.0, static_cast<uint64_t>(i))));
+  klt.match(frames[0], frames[1]);
+  std::set<uint64_t> first_ids;
+  for (const Track& t : klt.tracks()) first_ids.insert(t.id);
+  const size_t detections_after_first = klt.detections_run();
+  for (size_t i = 2; i < frames.size(); ++i) {
+    const auto& matches = klt.match(frames[i - 1], frames[i]);
+    const auto stats = lvo::test::displacement_stats(matches, du, dv, 0.3, 1024);
+    EXPECT_GT(stats.fraction(), 0.9) << "step " << i;
+    EXPECT_GE(static_cast<double>(matches.size()), 0.9 * static_cast<double>(klt.num_features_prev())) << "step " << i;
+    EXPECT_GE(klt.tracks().size(), 500u) << "step " << i;  // never below min_tracks: no re-detection needed
+  }
+  size_t old_tracks = 0;
+  for (const Track& t : klt.tracks()) {
+    if (t.age >= 4 && first_ids.count(t.id)) ++old_tracks;
+  }
+  EXPECT_GE(old_tracks, 300u) << "tracks born in the first frame must still be followed four frames later";
+  EXPECT_EQ(klt.detections_run(), detections_after_first);
+}
+
+TEST_F(KltTrackerTest, DropsTracksOnInvalidPixelsAndRedetectsWhenTooFewRemain) {
+  KltTracker klt = make({{"min_tracks", 400}, {"max_tracks", 800}});
+  const auto f1 = make_frame(1, scene_.render(0, 0, 1.0, 1));
+  klt.match(f1, make_frame(2, scene_.render(1, 0, 1.0, 2)));
+  const size_t detections = klt.detections_run();
+  ASSERT_GE(klt.tracks().size(), 400u);
+  // Frame 3: most of the image is invalid; tracks there must end.
+  FrameImage f3 = make_frame(3, scene_.render(2, 0, 1.0, 3));
+  f3.mask = f3.mask.clone();
+  f3.mask.colRange(100, 1024).setTo(0);
+  const auto& matches = klt.match(make_frame(2, scene_.render(1, 0, 1.0, 2)), f3);
+  for (const PixelMatch& m : matches) EXPECT_LT(m.cur.x, 100.0f);
+  EXPECT_GT(klt.detections_run(), detections) << "fewer than min_tracks left: new corners expected";
+  for (const Track& t : klt.tracks()) EXPECT_LT(t.pt.x, 100.0f) << "new corners only on usable pixels";
+}
+
+TEST_F(KltTrackerTest, ASequenceBreakStartsAfresh) {
+  KltTracker klt = make();
+  klt.match(make_frame(1, scene_.render(0, 0)), make_frame(2, scene_.render(1, 0)));
+  const size_t detections = klt.detections_run();
+  // prev is not the frame the tracks were left in (id 2): start again on prev.
+  const auto& matches = klt.match(make_frame(7, scene_.render(5, 0)), make_frame(8, scene_.render(6, 0)));
+  EXPECT_EQ(klt.detections_run(), detections + 1);
+  EXPECT_GT(lvo::test::displacement_stats(matches, 1.0, 0.0, 0.3, 1024).fraction(), 0.9);
+  for (const Track& t : klt.tracks()) EXPECT_LE(t.age, 1);
+  klt.reset();
+  EXPECT_TRUE(klt.tracks().empty());
+  EXPECT_EQ(klt.detections_run(), 0u);
+}
+
+TEST_F(KltTrackerTest, ForwardBackwardCheckRejectsAnUnrelatedImage) {
+  KltTracker klt = make();
+  SyntheticScene other({1024, 128, 5.0, 99});
+  const auto& matches = klt.match(make_frame(1, scene_.render(0, 0)), make_frame(2, other.render(0, 0)));
+  EXPECT_LT(static_cast<double>(matches.size()), 0.1 * static_cast<double>(klt.num_features_prev()));
+}
+
+}  // namespace
