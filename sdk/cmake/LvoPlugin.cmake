@@ -5,6 +5,8 @@ function(lvo_add_plugin target)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
   add_library(${target} MODULE ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE lvo::sdk ${ARG_LIBRARIES})
+  # A MODULE may have undefined symbols; a plugin must not: fail at link time, not at dlopen.
+  target_link_options(${target} PRIVATE LINKER:--no-undefined)
   set_target_properties(${target} PROPERTIES
     PREFIX "lvo_"
     CXX_VISIBILITY_PRESET hidden

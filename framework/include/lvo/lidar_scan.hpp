@@ -9,7 +9,8 @@
 namespace lvo {
 
 /// One full rotation, H x W, DESTAGGERED (column = azimuth, column 0 behind the sensor,
-/// azimuth decreasing with column; row 0 = top beam). Pixel (u, v) is at index u * W + v.
+/// azimuth decreasing with column; row 0 = top beam). The pixel in row u, column v is at index
+/// u * W + v (row first here; note lvo_correspondence_2d's u is the COLUMN, v the ROW).
 /// Channels a profile lacks are empty vectors, never zeros (see has_signal() etc.).
 struct LidarScan {
   int height = 0;  ///< H, beams

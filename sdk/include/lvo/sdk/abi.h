@@ -87,8 +87,8 @@ typedef struct lvo_image_view {
   const void* data;
 } lvo_image_view;
 
-/** An organized, destaggered scan (H x W; pixel (u, v) at index u * width + v; row 0 = top
- *  beam; column 0 behind the sensor, azimuth decreasing with the column index). Channel
+/** An organized, destaggered scan (H x W; the pixel in row r, column c is at index r * width + c;
+ *  row 0 = top beam; column 0 behind the sensor, azimuth decreasing with the column index). Channel
  *  pointers are NULL when the recording lacks that channel. All arrays are owned by the host. */
 typedef struct lvo_scan_view {
   uint32_t struct_size;
@@ -101,7 +101,7 @@ typedef struct lvo_scan_view {
   const float* xyz_m;                  /**< H*W*3, os_sensor frame, metres */
   const uint8_t* valid;                /**< H*W, 1 = valid return */
   const int64_t* column_timestamp_ns;  /**< W, by staggered column (measurement id), sensor clock */
-  const int32_t* pixel_shift_by_row;   /**< H, destagger shift (pixel (u,v) fired at column (v-shift[u]) mod W) */
+  const int32_t* pixel_shift_by_row;   /**< H, destagger shift (pixel (r,c) fired at column (c-shift[r]) mod W) */
   const char* udp_profile;             /**< e.g. "RNG19_RFL8_SIG16_NIR16" */
   uint64_t scan_index;                 /**< 0-based index of the scan in its recording */
 } lvo_scan_view;
@@ -186,7 +186,9 @@ typedef struct lvo_pose_out {
   uint32_t struct_size;
   double T_prev_cur[16];  /**< p_prev = T_prev_cur * p_cur */
   double rmse_m;          /**< residual RMS over the used correspondences */
-  double condition;       /**< smallest / largest singular value of the point spread (0 = degenerate) */
+  double condition;       /**< how well the spread pins the rotation down, in [0, 1]: (l0+l1)/(l1+l2) of the
+                               eigenvalues l0<=l1<=l2 of the centred point spread; 0 = collinear (degenerate),
+                               a flat non-collinear set is fine */
   uint64_t num_used;      /**< correspondences used */
 } lvo_pose_out;
 
