@@ -79,7 +79,8 @@ TEST(Cli, RunOnTheRealThreeScanRecordingWritesThreePoses) {
   lvo::test::TempDir dir;
   const fs::path out = dir.path() / "run";
   const auto r = run_lvo({"run", "-c", config("default.yaml"), "-i", (data / "pcaps/OS-1-128_v2.3.0_1024x10_lb_n3.pcap").string(),
-                          "-m", (data / "pcaps/OS-1-128_v2.3.0_1024x10.json").string(), "-o", out.string()});
+                          "-m", (data / "pcaps/OS-1-128_v2.3.0_1024x10.json").string(), "-o", out.string(), "--map",
+                          (out / "map.ply").string(), "--map-max-points", "50000"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto tum = lvo::test::data_lines((out / "trajectory.tum").string());
   ASSERT_EQ(tum.size(), 3u);
@@ -95,4 +96,13 @@ TEST(Cli, RunOnTheRealThreeScanRecordingWritesThreePoses) {
   ASSERT_EQ(std::sscanf(tum[1].c_str(), "%lf", &t1), 1);
   EXPECT_NEAR(t1 - t0, 0.1, 0.005);
   EXPECT_TRUE(fs::exists(out / "run_summary.json"));
+  // The map: a binary PLY bounded by --map-max-points, holding the scans' points.
+  const std::string ply = lvo::test::read_text((out / "map.ply").string());
+  ASSERT_EQ(ply.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u) << ply.substr(0, 80);
+  const size_t at = ply.find("element vertex ");
+  ASSERT_NE(at, std::string::npos);
+  const long vertices = std::stol(ply.substr(at + 15));
+  EXPECT_GT(vertices, 10000);
+  EXPECT_LE(vertices, 50000);
+  EXPECT_FALSE(fs::exists(out / "map.ply.tmp"));
 }

@@ -19,6 +19,9 @@ const std::vector<OptionSpec>& run_options() {
       {"output", 'o', true, "output folder (created): trajectory.tum, trajectory.kitti, diagnostics.csv", "DIR"},
       {"max-scans", 0, true, "stop after N scans (default: all)", "N"},
       {"max-missing-columns", 0, true, "drop frames missing more than this fraction of columns (default 0.1)", "F"},
+      {"map", 0, true, "also write a voxel map of all scans at the estimated poses (binary PLY)", "PLY"},
+      {"map-voxel", 0, true, "map voxel edge in metres (default 0.1; grows to stay within --map-max-points)", "M"},
+      {"map-max-points", 0, true, "memory bound of the map (default 2000000)", "N"},
       {"no-progress", 0, false, "never draw the progress line", ""},
       {"help", 'h', false, "this help", ""},
   };
@@ -41,6 +44,10 @@ int cmd_run(const std::vector<std::string>& argv) {
   options.source.max_missing_column_fraction = args.get_double("max-missing-columns", 0.1);
   options.max_scans = static_cast<uint64_t>(std::max(0LL, args.get_int("max-scans", 0)));
   options.progress = !args.has("no-progress");
+  options.map_path = args.get("map").value_or("");
+  options.map_voxel_m = args.get_double("map-voxel", 0.1);
+  options.map_max_points = static_cast<size_t>(std::max(1LL, args.get_int("map-max-points", 2'000'000)));
+  if (!(options.map_voxel_m > 0)) throw UsageError{"--map-voxel must be > 0"};
 
   host::PluginRegistry registry;
   const PipelineConfig config = load_pipeline_config(config_path, registry);

@@ -281,6 +281,8 @@ StepResult Pipeline::process(LidarScan scan, const std::optional<Eigen::Matrix4d
   return impl_->process(std::move(scan), T_prev_cur_predicted);
 }
 
+const LidarScan* Pipeline::last_scan() const { return impl_->scan_prev ? &*impl_->scan_prev : nullptr; }
+
 void Pipeline::reset() {
   impl_->scan_prev.reset();
   for (NodeState& s : impl_->nodes) {

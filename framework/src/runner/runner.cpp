@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "lvo/errors.hpp"
+#include "lvo/map/voxel_map.hpp"
 #include "lvo/pipeline/pipeline.hpp"
 #include "lvo/runner/motion_model.hpp"
 #include "lvo/runner/trajectory_writers.hpp"
@@ -49,6 +50,8 @@ RunSummary run_odometry(const PipelineConfig& config, const RunOptions& options)
   ConstantVelocity motion;
   Progress progress(options.progress);
   RunSummary summary;
+  std::optional<VoxelMap> map;
+  if (!options.map_path.empty()) map.emplace(options.map_voxel_m, options.map_max_points);
 
   Eigen::Matrix4d T_world_sensor = Eigen::Matrix4d::Identity();
   double t_prev_s = 0.0;
@@ -76,6 +79,7 @@ RunSummary run_odometry(const PipelineConfig& config, const RunOptions& options)
     }
     T_world_sensor = T_world_sensor * step.T_prev_cur;
     trajectory.write(t_s, T_world_sensor);
+    if (map) map->insert(*pipeline.last_scan(), T_world_sensor);
     diagnostics.write(index, t_s, status, step);
     ++summary.scans;
     t_prev_s = t_s;
@@ -85,6 +89,12 @@ RunSummary run_odometry(const PipelineConfig& config, const RunOptions& options)
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (summary.scans == 0) throw InputError(options.input_path + ": no complete scan in the input");
   write_summary(options.output_dir, config, options, summary);
+  if (map) {
+    const std::string tmp = options.map_path + ".tmp";
+    map->write_ply(tmp);
+    fs::rename(tmp, options.map_path);  // complete or absent, never half a file
+    spdlog::info("map: {} points at {:.2f} m voxels -> {}", map->size(), map->voxel_size_m(), options.map_path);
+  }
   return summary;
 }
 

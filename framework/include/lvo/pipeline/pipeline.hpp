@@ -52,6 +52,9 @@ class Pipeline {
   /// Forget all state (the next scan starts a new sequence).
   void reset();
 
+  /// The scan of the last process() call (kept for the next step), or nullptr before the first.
+  const LidarScan* last_scan() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -15,6 +15,9 @@ struct RunOptions {
   SourceOptions source;
   uint64_t max_scans = 0;      ///< 0 = all
   bool progress = false;       ///< draw a progress line on stderr
+  std::string map_path;        ///< non-empty: accumulate a voxel map and write it there (binary PLY)
+  double map_voxel_m = 0.1;    ///< initial voxel edge of the map
+  size_t map_max_points = 2'000'000;  ///< memory bound: the map coarsens to stay below this
 };
 
 struct RunSummary {
