@@ -60,7 +60,7 @@ void associate_by_timestamp(const Trajectory& gt, const Trajectory& est, const A
 void associate_by_index(const Trajectory& gt, const Trajectory& est, AssociatedPoses& out) {
   if (gt.size() != est.size())
     throw InputError("by-index association needs trajectories of the same length: GT " + gt.path + " has " +
-                     std::to_string(gt.size()) + " poses, estimate " + est.path + " has " + std::to_string(est.size()) +
+                     std::to_string(gt.size()) + " poses, estimate " + est.path + " has " + std::to_string(est.size()) + " poses" +
                      (gt.has_timestamps() && est.has_timestamps()
                           ? ""
                           : " (KITTI-format files have no timestamps, so they can only be associated by index)"));

@@ -257,10 +257,14 @@ void draw_panel(cv::Mat& cell, const PlotPanel& panel) {
 
 std::vector<double> nice_ticks(double lo, double hi, int max_ticks) {
   if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi) || max_ticks < 2) return {lo};
-  const double rough = (hi - lo) / max_ticks;
-  const double magnitude = std::pow(10.0, std::floor(std::log10(rough)));
-  const double r = rough / magnitude;
-  const double step = (r <= 1 ? 1 : r <= 2 ? 2 : r <= 5 ? 5 : 10) * magnitude;
+  // The smallest 1/2/5 x 10^k step that gives at most max_ticks ticks inside [lo, hi].
+  const double base = std::pow(10.0, std::floor(std::log10((hi - lo) / max_ticks)));
+  double step = 0;
+  for (double m : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0}) {
+    step = m * base;
+    const double count = std::floor(hi / step + 1e-9) - std::ceil(lo / step - 1e-9) + 1;
+    if (count <= max_ticks) break;
+  }
   std::vector<double> ticks;
   const double first = std::ceil(lo / step - 1e-9) * step;
   for (int k = 0;; ++k) {
