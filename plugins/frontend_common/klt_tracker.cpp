@@ -22,6 +22,31 @@ void draw_wrapped_disc(cv::Mat& occupancy, cv::Point2f p, double radius) {
 }
 
 
+// GFTT keeps corners min_distance apart in the padded image, where columns 0 and W-1 are far
+// apart; corners on both sides of the seam can therefore be too close. Keep the stronger.
+void drop_seam_neighbours(std::vector<cv::Point2f>& corners, std::vector<float>& quality, int width,
+                          double min_distance) {
+  std::vector<size_t> near_seam;
+  for (size_t i = 0; i < corners.size(); ++i)
+    if (corners[i].x < min_distance || corners[i].x > width - 1 - min_distance) near_seam.push_back(i);
+  std::vector<bool> dropped(corners.size(), false);
+  for (size_t a = 0; a < near_seam.size(); ++a)
+    for (size_t b = a + 1; b < near_seam.size(); ++b) {
+      const size_t i = near_seam[a], j = near_seam[b];
+      if (dropped[i] || dropped[j]) continue;
+      const double dx = circular_dx(corners[i].x, corners[j].x, width), dy = corners[j].y - corners[i].y;
+      if (dx * dx + dy * dy < min_distance * min_distance) dropped[quality[i] >= quality[j] ? j : i] = true;
+    }
+  size_t kept = 0;
+  for (size_t i = 0; i < corners.size(); ++i)
+    if (!dropped[i]) {
+      corners[kept] = corners[i];
+      quality[kept++] = quality[i];
+    }
+  corners.resize(kept);
+  quality.resize(kept);
+}
+
 }  // namespace
 
 KltTracker::KltTracker(const KltConfig& config) : config_(config) {
@@ -148,6 +173,7 @@ void KltTracker::top_up(const FrameImage& frame, const PaddedFrame& padded) {
   cv::goodFeaturesToTrack(pick.image, corners, 4 * wanted, config_.quality_level, config_.min_distance_px,
                           pick.pick_mask, quality, 3, 3, false, 0.04);
   for (cv::Point2f& c : corners) c = pick.to_original(c);
+  drop_seam_neighbours(corners, quality, frame.image.cols, config_.min_distance_px);
   for (int i : bucket_select(corners, quality, frame.image.size(), config_.bucket_cell_px, wanted))
     tracks_.push_back({corners[static_cast<size_t>(i)], next_id_++, 0});
 }

@@ -103,6 +103,22 @@ TEST_F(KltTrackerTest, ASequenceBreakStartsAfresh) {
   EXPECT_EQ(klt.detections_run(), 0u);
 }
 
+TEST_F(KltTrackerTest, TracksKeepTheirDistanceAlsoAcrossTheSeam) {
+  KltTracker klt = make();
+  klt.match(make_frame(1, scene_.render(0, 0, 1.0, 1)), make_frame(2, scene_.render(1, 0, 1.0, 2)));
+  const auto& tracks = klt.tracks();
+  ASSERT_GE(tracks.size(), 300u);
+  size_t seam_pairs_checked = 0;
+  for (size_t a = 0; a < tracks.size(); ++a)
+    for (size_t b = a + 1; b < tracks.size(); ++b) {
+      const double dx = circular_dx(tracks[a].pt.x, tracks[b].pt.x, 1024), dy = tracks[b].pt.y - tracks[a].pt.y;
+      if (std::abs(tracks[b].pt.x - tracks[a].pt.x) > 512) ++seam_pairs_checked;
+      // Corners start min_distance_px (8) apart and this motion is a pure translation.
+      ASSERT_GE(std::hypot(dx, dy), 8.0 - 0.1) << tracks[a].pt << " " << tracks[b].pt;
+    }
+  EXPECT_GT(seam_pairs_checked, 0u);
+}
+
 TEST_F(KltTrackerTest, ForwardBackwardCheckRejectsAnUnrelatedImage) {
   KltTracker klt = make();
   SyntheticScene other({1024, 128, 5.0, 99});

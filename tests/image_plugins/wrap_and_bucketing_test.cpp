@@ -123,6 +123,13 @@ TEST(FrameInput, AcceptsU8U16F32AndRejectsContractViolations) {
   bad.image.height = -4;
   EXPECT_THROW(to_frame_image(bad), lvo::sdk::InvalidInput);
 
+  // A view into a larger buffer (stride > width) is read in place, row by row.
+  cv::Mat big(8, 16, CV_8UC1, cv::Scalar(0));
+  big(cv::Rect(2, 1, 6, 4)).setTo(9);
+  FrameImage strided = to_frame_image(frame_view(big(cv::Rect(2, 1, 6, 4)), mask, 3));
+  EXPECT_EQ(strided.image.step[0], 16u);
+  EXPECT_EQ(cv::countNonZero(strided.image == 9), 24);
+
   FrameImage small = to_frame_image(frame_view(cv::Mat(2, 2, CV_8UC1), cv::Mat(2, 2, CV_8UC1), 2));
   EXPECT_THROW(require_same_size(small, to_frame_image(frame_view(u8, mask, 1))), lvo::sdk::InvalidInput);
 }
