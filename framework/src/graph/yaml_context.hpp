@@ -24,8 +24,15 @@ struct YamlContext {
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& yaml_path, const std::string& what) const {
     std::string where = file;
-    if (at.IsDefined() && at.Mark().line >= 0) where += ":" + std::to_string(at.Mark().line + 1);
-    throw ConfigError(where + ": " + (yaml_path.empty() ? std::string("(top level)") : yaml_path) + ": " + what);
+    if (at.IsDefined() && at.Mark().line >= 0) {
+      where += ':';  // not ":" + std::to_string(): GCC 12 reports a false -Wrestrict for that
+      where += std::to_string(at.Mark().line + 1);
+    }
+    where += ": ";
+    where += yaml_path.empty() ? "(top level)" : yaml_path;
+    where += ": ";
+    where += what;
+    throw ConfigError(where);
   }
 };
 

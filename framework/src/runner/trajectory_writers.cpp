@@ -38,8 +38,8 @@ std::string kitti_line(const Eigen::Matrix4d& T) {
   char buf[32];
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 4; ++c) {
-      std::snprintf(buf, sizeof(buf), "%.9e", T(r, c));
-      out += (out.empty() ? "" : " ") + std::string(buf);
+      std::snprintf(buf, sizeof(buf), "%s%.9e", out.empty() ? "" : " ", T(r, c));
+      out += buf;
     }
   return out;
 }
