@@ -117,11 +117,7 @@ void KltTracker::start_tracks(const FrameImage& frame, const PaddedFrame& padded
 }
 
 void KltTracker::track_into(const FrameImage& cur, const Pyramid& prev_pyr, const Pyramid& cur_pyr) {
-  std::vector<Track> alive;
-  if (tracks_.empty()) {
-    tracks_ = alive;
-    return;
-  }
+  if (tracks_.empty()) return;
   std::vector<cv::Point2f> p0, p1, back;
   for (const Track& t : tracks_) p0.push_back(prev_pyr.padded.to_padded(t.pt));
   std::vector<uint8_t> ok_fwd, ok_bwd;
@@ -131,6 +127,7 @@ void KltTracker::track_into(const FrameImage& cur, const Pyramid& prev_pyr, cons
   cv::calcOpticalFlowPyrLK(prev_pyr.levels, cur_pyr.levels, p0, p1, ok_fwd, err, win, config_.pyramid_levels, stop);
   cv::calcOpticalFlowPyrLK(cur_pyr.levels, prev_pyr.levels, p1, back, ok_bwd, err, win, config_.pyramid_levels, stop);
 
+  std::vector<Track> alive;
   for (size_t i = 0; i < tracks_.size(); ++i) {
     if (!ok_fwd[i] || !ok_bwd[i]) continue;
     const double fb = cv::norm(back[i] - p0[i]);
