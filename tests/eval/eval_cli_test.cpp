@@ -70,7 +70,7 @@ TEST(EvalCli, WritesTheReportAndPrintsTheTable) {
   const fs::path out = f.dir.path() / "report";
   const CliResult r = run_lvo({"eval", "--gt", f.gt, "--est", f.est, "-o", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("per-step error (150 steps)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("per-step error, 150 steps"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("yaw"), std::string::npos);
   for (const char* name : {"metrics.json", "metrics.csv", "report.html", "trajectory_top.png", "trajectory_side.png",
                            "pose_over_time.png", "step_errors.png", "drift_per_length.png"})

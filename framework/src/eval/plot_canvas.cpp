@@ -47,8 +47,9 @@ double fitting_scale(const std::string& text, double scale, int max_width_px) {
   return scale;
 }
 
-void put_text_centered(cv::Mat& img, const std::string& text, cv::Point center, double scale, const cv::Scalar& color) {
-  scale = fitting_scale(text, scale, img.cols - 8);
+void put_text_centered(cv::Mat& img, const std::string& text, cv::Point center, double scale, const cv::Scalar& color,
+                       int max_width_px) {
+  scale = fitting_scale(text, scale, max_width_px);
   const cv::Size s = text_size(text, scale);
   put_text(img, text, {center.x - s.width / 2, center.y + s.height / 2}, scale, color);
 }
@@ -85,18 +86,30 @@ void pad_range(double& lo, double& hi) {
   hi += margin;
 }
 
+/// Each axis over its own finite values: a series whose y are all NaN (no data yet, e.g. drift
+/// lengths the path cannot hold) still spans its x range.
 Bounds data_bounds(const PlotPanel& panel) {
   const double inf = std::numeric_limits<double>::infinity();
   Bounds b{inf, -inf, inf, -inf};
   for (const PlotSeries& s : panel.series)
     for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-      b.x0 = std::min(b.x0, s.x[i]);
-      b.x1 = std::max(b.x1, s.x[i]);
-      b.y0 = std::min(b.y0, s.y[i]);
-      b.y1 = std::max(b.y1, s.y[i]);
+      if (std::isfinite(s.x[i])) {
+        b.x0 = std::min(b.x0, s.x[i]);
+        b.x1 = std::max(b.x1, s.x[i]);
+      }
+      if (std::isfinite(s.y[i])) {
+        b.y0 = std::min(b.y0, s.y[i]);
+        b.y1 = std::max(b.y1, s.y[i]);
+      }
     }
-  if (b.x0 > b.x1) return Bounds{};  // no finite point
+  if (b.x0 > b.x1) {
+    b.x0 = 0;
+    b.x1 = 1;
+  }
+  if (b.y0 > b.y1) {
+    b.y0 = 0;
+    b.y1 = 1;
+  }
   pad_range(b.x0, b.x1);
   pad_range(b.y0, b.y1);
   return b;
@@ -248,9 +261,10 @@ void draw_panel(cv::Mat& cell, const PlotPanel& panel) {
   const int max_x_ticks = std::max(3, area.width / 90), max_y_ticks = std::max(3, area.height / 50);
   draw_axes(cell, m, panel, nice_ticks(b.x0, b.x1, max_x_ticks), nice_ticks(b.y0, b.y1, max_y_ticks));
   for (const PlotSeries& s : panel.series) draw_series(cell, m, s);
-  if (!panel.note.empty()) put_text_centered(cell, panel.note, {area.x + area.width / 2, area.y + area.height / 2}, kLabelScale, kNoteColor);
+  if (!panel.note.empty())
+    put_text_centered(cell, panel.note, {area.x + area.width / 2, area.y + area.height / 2}, kLabelScale, kNoteColor, area.width - 16);
   draw_legend(cell, m, panel);
-  if (!panel.title.empty()) put_text_centered(cell, panel.title, {area.x + area.width / 2, 17}, kPanelTitleScale, kBlack);
+  if (!panel.title.empty()) put_text_centered(cell, panel.title, {area.x + area.width / 2, 17}, kPanelTitleScale, kBlack, cell.cols - 8);
 }
 
 }  // namespace
@@ -286,7 +300,7 @@ cv::Mat render_figure(const PlotFigure& figure) {
   if (figure.rows < 1 || figure.cols < 1 || figure.width_px < 200 || figure.height_px < 150)
     throw ConfigError("plot: a figure needs at least 1x1 panels and 200x150 px");
   cv::Mat img(figure.height_px, figure.width_px, CV_8UC3, kWhite);
-  put_text_centered(img, figure.title, {figure.width_px / 2, kFigureTitleBand_px / 2}, kFigureTitleScale, kBlack);
+  put_text_centered(img, figure.title, {figure.width_px / 2, kFigureTitleBand_px / 2}, kFigureTitleScale, kBlack, img.cols - 16);
   const int cell_w = figure.width_px / figure.cols, cell_h = (figure.height_px - kFigureTitleBand_px) / figure.rows;
   for (size_t k = 0; k < figure.panels.size() && k < static_cast<size_t>(figure.rows * figure.cols); ++k) {
     const int r = static_cast<int>(k) / figure.cols, c = static_cast<int>(k) % figure.cols;

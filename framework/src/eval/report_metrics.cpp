@@ -97,21 +97,26 @@ std::string format_summary_table(const Evaluation& e) {
   row("  %zu poses associated (%s; GT %zu, estimate %zu), alignment %s, GT path %.2f m\n", e.poses.size(),
       e.poses.mode == AssociationMode::Index ? "by index" : "by timestamp", e.poses.gt_total, e.poses.est_total,
       align_mode_name(e.alignment.mode), e.drift.gt_path_length_m);
-  row("\nper-step error (%zu steps)      mean          std\n", e.step.count());
-  for (size_t a = 0; a < 6; ++a)
-    row("  %-5s [%-3s]             %12s %12s\n", kAxisNames[a], kAxisUnits[a], cell(e.step.axis[a].mean, 6).c_str(),
-        cell(e.step.axis[a].std, 6).c_str());
-  row("  RMSE translation %s m, rotation %s deg\n", cell(e.step.t_rmse_m, 6).c_str(), cell(e.step.r_rmse_deg, 6).c_str());
-  row("\ndrift (segments every %zu frames)  t_rel [%%]   r_rel [deg/m]   segments\n", e.drift.step_frames);
-  for (const DriftLength& d : e.drift.per_length)
-    row("  %6g m                       %10s   %13s   %8zu\n", d.length_m, cell(d.t_pct, 3).c_str(),
-        cell(d.r_deg_per_m, 5).c_str(), d.count);
-  row("  all                            %10s   %13s   %8zu\n", cell(e.drift.t_pct, 3).c_str(),
-      cell(e.drift.r_deg_per_m, 5).c_str(), e.drift.count);
-  row("\nATE (APE translation, %s)      rmse %s m, mean %s m, max %s m\n", align_mode_name(e.alignment.mode),
-      cell(e.ape.t.rmse, 4).c_str(), cell(e.ape.t.mean, 4).c_str(), cell(e.ape.t.max, 4).c_str());
-  row("RPE (delta %g %s, %zu pairs)      translation rmse %s m, rotation rmse %s deg\n", e.rpe.options.delta,
-      e.rpe.options.unit == DeltaUnit::Frames ? "frames" : "m", e.rpe.pairs.size(), cell(e.rpe.t.rmse, 4).c_str(),
+  row("\nper-step error, %zu steps\n  %-16s %14s %14s\n", e.step.count(), "component", "mean", "std");
+  for (size_t a = 0; a < 6; ++a) {
+    const std::string name = std::string(kAxisNames[a]) + " [" + kAxisUnits[a] + "]";
+    row("  %-16s %14s %14s\n", name.c_str(), cell(e.step.axis[a].mean, 6).c_str(), cell(e.step.axis[a].std, 6).c_str());
+  }
+  row("  RMSE: translation %s m, rotation %s deg\n", cell(e.step.t_rmse_m, 6).c_str(), cell(e.step.r_rmse_deg, 6).c_str());
+  row("\nrelative drift, a segment every %zu frames\n  %-16s %14s %14s %10s\n", e.drift.step_frames, "length",
+      "t_rel [%]", "r_rel [deg/m]", "segments");
+  for (const DriftLength& d : e.drift.per_length) {
+    char length[32];
+    std::snprintf(length, sizeof(length), "%g m", d.length_m);
+    row("  %-16s %14s %14s %10zu\n", length, cell(d.t_pct, 3).c_str(), cell(d.r_deg_per_m, 5).c_str(), d.count);
+  }
+  row("  %-16s %14s %14s %10zu\n", "all (pooled)", cell(e.drift.t_pct, 3).c_str(), cell(e.drift.r_deg_per_m, 5).c_str(),
+      e.drift.count);
+  row("\nATE (%s-aligned): rmse %s m, mean %s m, median %s m, max %s m\n", align_mode_name(e.alignment.mode),
+      cell(e.ape.t.rmse, 4).c_str(), cell(e.ape.t.mean, 4).c_str(), cell(e.ape.t.median, 4).c_str(),
+      cell(e.ape.t.max, 4).c_str());
+  row("RPE (delta %g %s, %zu pairs): translation rmse %s m, rotation rmse %s deg\n", e.rpe.options.delta,
+      e.rpe.options.unit == DeltaUnit::Frames ? "frame(s)" : "m", e.rpe.pairs.size(), cell(e.rpe.t.rmse, 4).c_str(),
       cell(e.rpe.r.rmse, 4).c_str());
   if (e.speed) {
     const RunSpeed& s = *e.speed;
