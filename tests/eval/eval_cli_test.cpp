@@ -117,5 +117,51 @@ TEST(EvalCli, ToleranceFlagDecidesTheAssociation) {
   EXPECT_EQ(run_lvo({"eval", "--gt", f.gt, "--est", f.est, "--t-offset", "-0.03"}).exit_code, 0);
 }
 
+TEST(CompareCli, BadCommandLinesFailBeforeAnyRun) {
+  TempDir dir;
+  const std::string out = (dir.path() / "out").string();
+  const std::string config = (source_dir() / "configs" / "klt_ambient.yaml").string();
+  EXPECT_EQ(run_lvo({"compare", "-i", "x.pcap", "-o", out}).exit_code, 2);               // no config
+  EXPECT_EQ(run_lvo({"compare", "-c", "-i", "x.pcap", "-o", out}).exit_code, 2);         // -c without a file
+  EXPECT_EQ(run_lvo({"compare", "-c", config, "-i", "x.pcap", "-o", out, "--jobs=-1"}).exit_code, 2);
+  const CliResult bad_gt = run_lvo({"compare", "-c", config, "-i", "x.pcap", "--gt", "/nonexistent.tum", "-o", out});
+  EXPECT_EQ(bad_gt.exit_code, 3) << bad_gt.err;
+  EXPECT_NE(bad_gt.err.find("/nonexistent.tum"), std::string::npos) << bad_gt.err;
+  EXPECT_FALSE(fs::exists(out));  // nothing was run or written
+  EXPECT_EQ(run_lvo({"compare", "--help"}).exit_code, 0);
+}
+
+// Two configs on the real 3-scan OS-1-128 sample, whose KITTI poses serve as ground truth.
+TEST(CompareCli, RealSampleWritesTablesOverlayAndPerRunReports) {
+  LVO_REQUIRE_OUSTER_DATA(data);
+  for (const char* plugin : {"lvo_frontend_klt.so", "lvo_frontend_brisk.so", "lvo_projector_ambient.so",
+                             "lvo_projector_range.so", "lvo_rejector_ransac.so", "lvo_solver_umeyama.so"})
+    if (!fs::exists(plugin_build_dir() / plugin)) GTEST_SKIP() << "plugin not built: " << plugin;
+  const fs::path pcaps = data / "pcaps";
+  TempDir dir;
+  const fs::path out = dir.path() / "cmp";
+  const CliResult r = run_lvo({"compare", "-c", (source_dir() / "configs" / "klt_ambient.yaml").string(), "-c",
+                               (source_dir() / "configs" / "brisk_range.yaml").string(), "-i",
+                               (pcaps / "OS-1-128_v2.3.0_1024x10_lb_n3.pcap").string(), "-m",
+                               (pcaps / "OS-1-128_v2.3.0_1024x10.json").string(), "--gt",
+                               (pcaps / "OS-1-128_v2.3.0_1024x10_lb_n3_poses_kitti.txt").string(), "-o", out.string(),
+                               "-j", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string md = read_text((out / "comparison.md").string());
+  EXPECT_NE(md.find("| klt_ambient |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| brisk_range |"), std::string::npos) << md;
+  EXPECT_NE(md.find("**"), std::string::npos) << md;
+  EXPECT_NE(md.find("ATE RMSE [m]"), std::string::npos) << md;
+  const std::string csv = read_text((out / "comparison.csv").string());
+  EXPECT_NE(csv.find("\nbest,"), std::string::npos) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header, 2 configs, best
+  for (const char* run : {"klt_ambient", "brisk_range"}) {
+    EXPECT_TRUE(fs::exists(out / run / "trajectory.tum")) << run;
+    EXPECT_TRUE(fs::exists(out / run / "eval" / "report.html")) << run;
+    EXPECT_TRUE(fs::exists(out / run / "eval" / "metrics.json")) << run;
+  }
+  EXPECT_TRUE(fs::exists(out / "trajectories_overlay.png"));
+}
+
 }  // namespace
 }  // namespace lvo::test
