@@ -43,6 +43,8 @@ const std::map<std::string, Expected> kPcaps = {
     // Not the same stem, but the metadata the SDK tests pair them with:
     {"windowed_frame1.pcap", {"windowed_frame1_0.json", 1, 512, 128}},  // column_window [1, 256]
     {"windowed_frame2.pcap", {"windowed_frame2_0.json", 1, 512, 128}},  // column_window [370, 85] wraps
+    // FW 2.0 LEGACY 64-beam capture with a reduced config (angles + lidar_mode only): fallbacks.
+    {"OS-1-64_1024x10_fw20.pcap", {"OS-1-64_sensor_config_reduced.json", 1, 1024, 64}},
 };
 
 int count_frames(const fs::path& pcap, const fs::path& meta, int* width = nullptr, int* height = nullptr) {
