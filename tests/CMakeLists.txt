@@ -11,7 +11,7 @@ target_compile_definitions(lvo_test_support PRIVATE
 # Unit tests of the host: one binary for everything under tests/unit/.
 file(GLOB LVO_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(lvo_unit_tests ${LVO_UNIT_TEST_SOURCES})
-target_link_libraries(lvo_unit_tests PRIVATE lvo_test_support lvo_framework GTest::gtest_main lvo_warnings
+target_link_libraries(lvo_unit_tests PRIVATE lvo_test_support lvo_framework GTest::gtest_main lvo_warnings yaml-cpp
                       opencv_imgproc)
 gtest_discover_tests(lvo_unit_tests DISCOVERY_TIMEOUT 60)
 
