@@ -41,7 +41,9 @@ TEST(Comparison, BestValuesFollowTheColumnsDirection) {
   EXPECT_EQ(column(t, "ate_rmse_m").best, 2u);
   EXPECT_EQ(column(t, "inliers_per_scan").best, 1u);  // larger is better
   EXPECT_EQ(column(t, "ms_per_scan").best, 1u);
-  EXPECT_EQ(column(t, "inlier_ratio").best, 0u);    // tie: the first
+  EXPECT_EQ(column(t, "inlier_ratio").best, 0u);    // tie: the first ...
+  EXPECT_EQ(column(t, "inlier_ratio").is_best, (std::vector<bool>{true, true, true}));  // ... and all are marked
+  EXPECT_EQ(column(t, "ate_rmse_m").is_best, (std::vector<bool>{false, false, true}));
 
   const std::string md = eval::comparison_markdown(t, "test");
   EXPECT_NE(md.find("| orb_intensity | **-0.0010** |"), std::string::npos) << md;
@@ -54,6 +56,20 @@ TEST(Comparison, BestValuesFollowTheColumnsDirection) {
   EXPECT_EQ(csv.rfind("config,status,step_x_mean_m,step_x_std_m,", 0), 0u) << csv;
   EXPECT_NE(csv.find("\nklt_ambient,ok,0.004,0.02,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\nbest,,orb_intensity,klt_ambient,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",orb_intensity;klt_ambient;brisk_range,"), std::string::npos) << csv;  // the inlier-ratio tie
+}
+
+TEST(Comparison, MethodByDataLabelsAlsoGiveGridTables) {
+  const std::vector<eval::ComparisonRow> rows = {row("orb_intensity", 0, 0, 2.0, 0.5, 1, 20), row("orb_range", 0, 0, 3.0, 0.5, 1, 20),
+                                                 row("klt_intensity", 0, 0, 1.0, 0.5, 1, 20), row("klt_range", 0, 0, 4.0, 0.5, 1, 20)};
+  const std::string md = eval::comparison_markdown(eval::build_comparison_table(rows), "grid");
+  EXPECT_NE(md.find("## Method x data grid"), std::string::npos) << md;
+  EXPECT_NE(md.find("| method / data | intensity | range |\n|---|---:|---:|\n| orb | 2.00 | 3.00 |\n| klt | **1.00** | 4.00 |"),
+            std::string::npos)
+      << md;
+  // A plain list of names is no grid.
+  const std::vector<eval::ComparisonRow> list = {row("fast", 0, 0, 1, 1, 1, 1), row("slow", 0, 0, 2, 1, 1, 1)};
+  EXPECT_EQ(eval::comparison_markdown(eval::build_comparison_table(list), "list").find("grid"), std::string::npos);
 }
 
 TEST(Comparison, WithoutGroundTruthOnlySpeedAndMatchingAreCompared) {

@@ -203,6 +203,12 @@ int cmd_compare(const std::vector<std::string>& argv_in) {
       throw UsageError{std::string("--gt-format: ") + e.what()};
     }
     gt = eval::read_trajectory(*gt_path, format);
+    // A KITTI GT pairs by index and must match the run's length: with --max-scans the runs see
+    // only the first N scans, so only the first N GT poses apply.
+    if (shared.max_scans > 0 && !gt->has_timestamps() && gt->size() > shared.max_scans) {
+      gt->T_world_body.resize(shared.max_scans);
+      spdlog::info("--max-scans {}: using the first {} GT poses", shared.max_scans, shared.max_scans);
+    }
     shared.gt = &*gt;
   }
   const std::vector<std::string> labels = unique_labels(configs);

@@ -135,8 +135,9 @@ int cmd_eval(const std::vector<std::string>& argv) {
 
   eval::Evaluation e = eval::evaluate(gt, est, options);
   if (const auto title = args.get("title")) e.title = *title;
-  if (const auto diagnostics = args.get("diagnostics").has_value() ? args.get("diagnostics") : eval::diagnostics_next_to(est_path))
-    e.speed = eval::read_diagnostics_summary(*diagnostics);
+  std::optional<std::string> diagnostics = args.get("diagnostics");
+  if (!diagnostics) diagnostics = eval::diagnostics_next_to(est_path);
+  if (diagnostics) e.speed = eval::read_diagnostics_summary(*diagnostics);
   if (e.drift.count == 0)
     spdlog::warn("no drift segment: the GT path ({:.1f} m) is shorter than every segment length; drift is null",
                  e.drift.gt_path_length_m);

@@ -1,8 +1,10 @@
 #include "lvo/eval/comparison.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 
 namespace lvo::eval {
 
@@ -10,7 +12,12 @@ namespace {
 
 ComparisonColumn column(const std::vector<ComparisonRow>& rows, std::string key, std::string header, ColumnGroup group,
                         Better better, int decimals, const std::function<std::optional<double>(const ComparisonRow&)>& get) {
-  ComparisonColumn c{std::move(key), std::move(header), group, better, decimals, {}, std::nullopt};
+  ComparisonColumn c;
+  c.key = std::move(key);
+  c.header = std::move(header);
+  c.group = group;
+  c.better = better;
+  c.decimals = decimals;
   for (const ComparisonRow& r : rows) {
     std::optional<double> v = get(r);
     if (v && !std::isfinite(*v)) v.reset();
@@ -33,6 +40,11 @@ void mark_best(ComparisonColumn& c) {
     if (!c.values[r]) continue;
     if (!c.best || badness(*c.values[r], c.better) < badness(*c.values[*c.best], c.better)) c.best = r;
   }
+  c.is_best.assign(c.values.size(), false);
+  if (!c.best) return;
+  const double best = badness(*c.values[*c.best], c.better);
+  for (size_t r = 0; r < c.values.size(); ++r)  // equal values are equally good: mark every one
+    c.is_best[r] = c.values[r] && badness(*c.values[r], c.better) <= best + 1e-12 * std::max(1.0, std::abs(best));
 }
 
 void add_accuracy_columns(const std::vector<ComparisonRow>& rows, std::vector<ComparisonColumn>& out) {
@@ -96,6 +108,51 @@ const char* group_title(ColumnGroup g) {
   return "";
 }
 
+/// "<method>_<data>" labels (the seed's grid, e.g. klt_ambient) as (method, data); nullopt when
+/// some label has no '_' or a cell would be filled twice.
+struct Grid {
+  std::vector<std::string> methods, data;
+  std::map<std::pair<std::string, std::string>, size_t> row_of;
+};
+std::optional<Grid> method_data_grid(const std::vector<std::string>& labels) {
+  Grid g;
+  for (size_t r = 0; r < labels.size(); ++r) {
+    const size_t cut = labels[r].find('_');
+    if (cut == std::string::npos || cut == 0 || cut + 1 == labels[r].size()) return std::nullopt;
+    const std::string method = labels[r].substr(0, cut), data = labels[r].substr(cut + 1);
+    if (!g.row_of.emplace(std::make_pair(method, data), r).second) return std::nullopt;
+    if (std::find(g.methods.begin(), g.methods.end(), method) == g.methods.end()) g.methods.push_back(method);
+    if (std::find(g.data.begin(), g.data.end(), data) == g.data.end()) g.data.push_back(data);
+  }
+  if (g.methods.size() < 2 || g.data.size() < 2) return std::nullopt;  // a list, not a grid
+  return g;
+}
+
+/// One metric laid out as rows = methods, columns = data (images), best in bold.
+std::string grid_table(const ComparisonColumn& c, const Grid& g) {
+  std::string md = "\n### " + c.header + "\n\n| method / data |";
+  for (const std::string& d : g.data) md += " " + d + " |";
+  md += "\n|---|";
+  for (size_t k = 0; k < g.data.size(); ++k) md += "---:|";
+  md += "\n";
+  for (const std::string& m : g.methods) {
+    md += "| " + m + " |";
+    for (const std::string& d : g.data) {
+      const auto it = g.row_of.find({m, d});
+      if (it == g.row_of.end()) {
+        md += " |";
+      } else if (!c.values[it->second]) {
+        md += " n/a |";
+      } else {
+        const std::string v = format_value(*c.values[it->second], c.decimals);
+        md += c.is_best[it->second] ? " **" + v + "** |" : " " + v + " |";
+      }
+    }
+    md += "\n";
+  }
+  return md;
+}
+
 }  // namespace
 
 AccuracySummary summarize_accuracy(const Evaluation& e) {
@@ -126,7 +183,7 @@ ComparisonTable build_comparison_table(const std::vector<ComparisonRow>& rows) {
 }
 
 std::string comparison_markdown(const ComparisonTable& table, const std::string& title) {
-  std::string md = "# " + title + "\n\nBest value of each column in **bold** (mean: smallest magnitude; std, RMSE, drift, "
+  std::string md = "# " + title + "\n\nBest value of each column in **bold**, ties all marked (mean: smallest magnitude; std, RMSE, drift, "
                    "ATE, fallbacks, ms: smallest; matches, inliers, inlier ratio: largest). Definitions: docs/METRICS.md.\n";
   for (ColumnGroup g : {ColumnGroup::StepError, ColumnGroup::Drift, ColumnGroup::Matching}) {
     std::vector<const ComparisonColumn*> cols;
@@ -146,10 +203,16 @@ std::string comparison_markdown(const ComparisonTable& table, const std::string&
           continue;
         }
         const std::string v = format_value(*c->values[r], c->decimals);
-        md += c->best == r ? " **" + v + "** |" : " " + v + " |";
+        md += c->is_best[r] ? " **" + v + "** |" : " " + v + " |";
       }
       md += "\n";
     }
+  }
+  if (const std::optional<Grid> grid = method_data_grid(table.labels)) {
+    md += "\n## Method x data grid\n";
+    for (const ComparisonColumn& c : table.columns)
+      for (const char* key : {"drift_t_pct", "drift_r_deg_per_m", "ate_rmse_m", "inlier_ratio", "ms_per_scan"})
+        if (c.key == key) md += grid_table(c, *grid);
   }
   std::string failures;
   for (size_t r = 0; r < table.labels.size(); ++r)
@@ -191,7 +254,10 @@ std::string comparison_csv(const ComparisonTable& table) {
   csv += "best,";
   for (const ComparisonColumn& c : table.columns) {
     csv += ',';
-    if (c.best) csv += quote(table.labels[*c.best]);
+    std::string names;
+    for (size_t r = 0; r < c.is_best.size(); ++r)
+      if (c.is_best[r]) names += (names.empty() ? "" : ";") + table.labels[r];
+    csv += quote(names);
   }
   return csv + "\n";
 }

@@ -43,6 +43,7 @@ struct ComparisonColumn {
   int decimals = 3;
   std::vector<std::optional<double>> values;  ///< one per row; nullopt = n/a
   std::optional<size_t> best;                 ///< row of the best value (ties: the first)
+  std::vector<bool> is_best;                  ///< per row: equal to the best value (all ties marked)
 };
 
 struct ComparisonTable {
@@ -56,10 +57,11 @@ struct ComparisonTable {
 ComparisonTable build_comparison_table(const std::vector<ComparisonRow>& rows);
 
 /// Markdown: one table per column group (per-step error, drift/ATE, matching/speed), best
-/// values in bold, failed runs listed below.
+/// values in bold; when the labels form a "<method>_<data>" grid (klt_ambient, orb_range, ...),
+/// also drift, ATE, inlier ratio and ms/scan as method x data tables; failed runs listed below.
 std::string comparison_markdown(const ComparisonTable& table, const std::string& title);
 /// CSV: header "config,status,<column keys>", one row per config, then a row "best" naming the
-/// best config of each column.
+/// best config of each column (ties joined with ';').
 std::string comparison_csv(const ComparisonTable& table);
 
 }  // namespace lvo::eval
