@@ -82,6 +82,27 @@ TEST(Alignment, OriginAndFirstNPoses) {
   EXPECT_EQ(eval::align_trajectory(gt, est, AlignMode::None).mode, AlignMode::None);
 }
 
+TEST(Alignment, CollinearPositionsTakeTheRotationFromTheOrientations) {
+  // A straight run along x: positions cannot tell a rotation about x; the orientations can.
+  std::vector<Eigen::Matrix4d> gt;
+  for (int i = 0; i < 30; ++i)
+    gt.push_back(pose(Eigen::AngleAxisd(0.05 * std::sin(0.3 * i), Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                      Eigen::Vector3d(0.5 * i, 0, 0)));
+  const Eigen::Matrix3d R_about_line = Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const auto est = transformed(gt, R_about_line, kT, 1.0);
+  const eval::Alignment a = eval::align_trajectory(gt, est, AlignMode::SE3);
+  EXPECT_TRUE(a.degenerate_positions);
+  EXPECT_LT((a.R_gt_est - R_about_line).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((a.t_gt_est_m - kT).cwiseAbs().maxCoeff(), 1e-9);
+  const auto aligned = eval::apply_alignment(a, est);
+  for (size_t i = 0; i < gt.size(); ++i) EXPECT_LT((aligned[i] - gt[i]).cwiseAbs().maxCoeff(), 1e-9) << i;
+  // The same with scale.
+  const eval::Alignment sim3 = eval::align_trajectory(gt, transformed(gt, R_about_line, kT, 2.0), AlignMode::Sim3);
+  EXPECT_NEAR(sim3.scale, 2.0, 1e-9);
+  // A curvy path is not degenerate.
+  EXPECT_FALSE(eval::align_trajectory(random_walk(30, 5), random_walk(30, 5), AlignMode::SE3).degenerate_positions);
+}
+
 TEST(Alignment, ModeNamesParse) {
   EXPECT_EQ(eval::parse_align_mode("sim3"), AlignMode::Sim3);
   EXPECT_THROW(eval::parse_align_mode("se2"), ConfigError);

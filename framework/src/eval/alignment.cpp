@@ -1,6 +1,7 @@
 #include "lvo/eval/alignment.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -47,6 +48,40 @@ Alignment umeyama_alignment(const Eigen::Matrix3Xd& src_m, const Eigen::Matrix3X
   return a;
 }
 
+namespace {
+
+/// Ratio of the second to the first principal variance of the positions (0 when all coincide).
+double collinearity_ratio(const Eigen::Matrix3Xd& p_m) {
+  const Eigen::Matrix3Xd centered = p_m.colwise() - p_m.rowwise().mean();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(centered * centered.transpose());
+  const Eigen::Vector3d s = svd.singularValues();
+  return s(0) > 0 ? s(1) / s(0) : 0.0;
+}
+
+/// Positions cannot fix the rotation: take it from the orientations (chordal L2 mean of the
+/// per-pose rotations R(Q_i) R(P_i)^T, projected onto SO(3)), then scale and translation.
+Alignment orientation_alignment(const std::vector<Eigen::Matrix4d>& T_world_gt, const std::vector<Eigen::Matrix4d>& T_world_est,
+                                const Eigen::Matrix3Xd& src_m, const Eigen::Matrix3Xd& dst_m, bool with_scale) {
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (Eigen::Index i = 0; i < src_m.cols(); ++i)
+    sum += T_world_gt[static_cast<size_t>(i)].topLeftCorner<3, 3>() *
+           T_world_est[static_cast<size_t>(i)].topLeftCorner<3, 3>().transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Vector3d s = Eigen::Vector3d::Ones();
+  if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0) s(2) = -1;
+  Alignment a;
+  a.R_gt_est = svd.matrixU() * s.asDiagonal() * svd.matrixV().transpose();
+  const Eigen::Vector3d mu_src = src_m.rowwise().mean(), mu_dst = dst_m.rowwise().mean();
+  const double spread_src = (src_m.colwise() - mu_src).squaredNorm(), spread_dst = (dst_m.colwise() - mu_dst).squaredNorm();
+  a.scale = with_scale && spread_src > 0 ? std::sqrt(spread_dst / spread_src) : 1.0;
+  a.t_gt_est_m = mu_dst - a.scale * a.R_gt_est * mu_src;
+  a.num_poses_used = static_cast<size_t>(src_m.cols());
+  a.degenerate_positions = true;
+  return a;
+}
+
+}  // namespace
+
 Alignment align_trajectory(const std::vector<Eigen::Matrix4d>& T_world_gt, const std::vector<Eigen::Matrix4d>& T_world_est,
                            AlignMode mode, size_t n_to_align) {
   const size_t n = n_to_align > 0 ? std::min(n_to_align, T_world_gt.size()) : T_world_gt.size();
@@ -66,7 +101,9 @@ Alignment align_trajectory(const std::vector<Eigen::Matrix4d>& T_world_gt, const
       src.col(static_cast<Eigen::Index>(i)) = T_world_est[i].topRightCorner<3, 1>();
       dst.col(static_cast<Eigen::Index>(i)) = T_world_gt[i].topRightCorner<3, 1>();
     }
-    a = umeyama_alignment(src, dst, mode == AlignMode::Sim3);
+    a = collinearity_ratio(src) < kCollinearVarianceRatio
+            ? orientation_alignment(T_world_gt, T_world_est, src, dst, mode == AlignMode::Sim3)
+            : umeyama_alignment(src, dst, mode == AlignMode::Sim3);
   }
   a.mode = mode;
   return a;

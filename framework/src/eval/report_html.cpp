@@ -125,6 +125,7 @@ std::string report_html(const Evaluation& e, const std::string& dir, const std::
        (e.poses.mode == AssociationMode::Index ? "by index" : "by timestamp (largest |dt| " + num(e.poses.max_abs_time_diff_s, 4) + " s)") +
        " of " + std::to_string(e.poses.gt_total) + " GT and " + std::to_string(e.poses.est_total) +
        " estimated; alignment <b>" + align_mode_name(e.alignment.mode) + "</b> (scale " + num(e.alignment.scale, 5) +
+       (e.alignment.degenerate_positions ? ", rotation from the orientations: the positions are nearly collinear" : "") +
        "); GT path length " + num(e.drift.gt_path_length_m, 2) +
        " m. Definitions: <code>docs/METRICS.md</code>; files: <a href=\"metrics.json\">metrics.json</a>, "
        "<a href=\"metrics.csv\">metrics.csv</a>.</p>\n";

@@ -35,6 +35,7 @@ void alignment_object(JsonWriter& j, const Alignment& a) {
   j.string("mode", align_mode_name(a.mode));
   j.integer("num_poses_used", static_cast<long long>(a.num_poses_used));
   j.number("scale", a.scale);
+  j.boolean("degenerate_positions", a.degenerate_positions);
   j.begin_array("R_gt_est");
   for (int r = 0; r < 3; ++r) {
     j.begin_array();

@@ -97,6 +97,8 @@ std::string format_summary_table(const Evaluation& e) {
   row("  %zu poses associated (%s; GT %zu, estimate %zu), alignment %s, GT path %.2f m\n", e.poses.size(),
       e.poses.mode == AssociationMode::Index ? "by index" : "by timestamp", e.poses.gt_total, e.poses.est_total,
       align_mode_name(e.alignment.mode), e.drift.gt_path_length_m);
+  if (e.alignment.degenerate_positions)
+    out += "  (positions nearly collinear: alignment rotation taken from the orientations, see docs/METRICS.md)\n";
   row("\nper-step error, %zu steps\n  %-16s %14s %14s\n", e.step.count(), "component", "mean", "std");
   for (size_t a = 0; a < 6; ++a) {
     const std::string name = std::string(kAxisNames[a]) + " [" + kAxisUnits[a] + "]";
