@@ -49,6 +49,12 @@ add_subdirectory(framework)
 add_subdirectory(plugins)
 add_subdirectory(tools)
 
+# Micro-benchmarks of the hot kernels (Google Benchmark, optional): `--target bench` runs them.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_subdirectory(bench)
+endif()
+
 if(LVO_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -14,6 +14,8 @@ namespace lvo {
 class ImageFrame {
  public:
   bool valid() const { return frame_id_ != 0; }
+  /// Not a frame any more, but the buffers stay allocated for the next assign().
+  void invalidate() { frame_id_ = 0; }
 
   /// Copies image and mask; checks the projector's contract (scan-sized, known format).
   void assign(const lvo_image_view& image, const lvo_image_view& mask, uint64_t frame_id, int64_t timestamp_ns,

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 
 #include <Eigen/Geometry>
 
@@ -58,6 +59,7 @@ struct NodeState {
   // frontend / lift / rejector / solver outputs (host-owned copies)
   std::vector<lvo_correspondence_2d> matches;
   std::vector<lvo_correspondence_3d> correspondences;  // lift output, or rejector's merged input
+  std::vector<lvo_correspondence_3d> lift_scratch;     // one input's lifted matches (capacity reused)
   std::vector<uint32_t> inliers;
   bool has_model = false;
   double T_model[16] = {};
@@ -81,11 +83,19 @@ double rotation_angle_deg(const Eigen::Matrix3d& R) {
 
 }  // namespace
 
+struct ProjectedScan::Data {
+  std::shared_ptr<const LidarScan> scan;
+  std::vector<ImageFrame> frames;  // one per node; only projector nodes' are filled
+  double project_ms = 0;
+};
+
 struct Pipeline::Impl {
   const PipelineConfig config;  // a copy: NodeState points into it
   std::vector<NodeState> nodes;
-  std::optional<LidarScan> scan_prev;
-  uint64_t next_frame_id = 1;
+  std::shared_ptr<const LidarScan> scan_prev;
+  uint64_t next_frame_id = 1;  // only project() touches it
+  std::mutex spare_mutex;      // project() and step() may run on different threads
+  std::vector<std::vector<ImageFrame>> spare_frames;
 
   explicit Impl(const PipelineConfig& c) : config(c) {
     nodes.resize(c.nodes.size());
@@ -118,16 +128,6 @@ struct Pipeline::Impl {
     return out;
   }
 
-  void run_projector(NodeState& s, const lvo_scan_view& view, const LidarScan& scan, StepResult& r) {
-    const auto t0 = Clock::now();
-    lvo_image_view image{}, mask{};
-    s.projector->project(view, image, mask);
-    std::swap(s.frame_prev, s.frame_cur);
-    s.frame_cur.assign(image, mask, next_frame_id++, scan.timestamp_ns(), s.config->name, scan.height, scan.width);
-    s.produced = true;
-    r.times.project_ms += ms_since(t0);
-  }
-
   void run_frontend(NodeState& s, NodeState& image_node, const lvo_motion_hint& hint, const LidarScan& prev,
                     const LidarScan& cur, StepResult& r) {
     const lvo_scan_view view_prev = make_scan_view(prev), view_cur = make_scan_view(cur);
@@ -151,11 +151,10 @@ struct Pipeline::Impl {
   void run_lift(NodeState& s, const LidarScan& prev, const LidarScan& cur, StepResult& r) {
     const auto t0 = Clock::now();
     s.correspondences.clear();
-    std::vector<lvo_correspondence_3d> lifted;
     for (NodeState* in : produced_inputs(s)) {
       LiftStats stats;
-      lift_correspondences(prev, cur, in->matches.data(), in->matches.size(), s.lift_options, lifted, &stats);
-      s.correspondences.insert(s.correspondences.end(), lifted.begin(), lifted.end());
+      lift_correspondences(prev, cur, in->matches.data(), in->matches.size(), s.lift_options, s.lift_scratch, &stats);
+      s.correspondences.insert(s.correspondences.end(), s.lift_scratch.begin(), s.lift_scratch.end());
     }
     r.num_lifted += s.correspondences.size();
     s.produced = true;
@@ -219,20 +218,60 @@ struct Pipeline::Impl {
     r.ok = true;
   }
 
-  StepResult process(LidarScan scan, const std::optional<Eigen::Matrix4d>& prediction) {
+  /// Projector nodes only (ProjectedScan's comment says why this half is separate). Frames are
+  /// recycled through spare_frames, so their pixel buffers are not reallocated per scan.
+  ProjectedScan project(std::shared_ptr<const LidarScan> scan) {
+    const auto t0 = Clock::now();
+    ProjectedScan out;
+    out.data_ = std::make_unique<ProjectedScan::Data>();
+    {
+      const std::lock_guard<std::mutex> lock(spare_mutex);
+      if (!spare_frames.empty()) {
+        out.data_->frames = std::move(spare_frames.back());
+        spare_frames.pop_back();
+      }
+    }
+    out.data_->frames.resize(nodes.size());
+    const lvo_scan_view view = make_scan_view(*scan);
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      NodeState& s = nodes[i];
+      if (!s.projector) continue;
+      lvo_image_view image{}, mask{};
+      s.projector->project(view, image, mask);
+      out.data_->frames[i].assign(image, mask, next_frame_id++, scan->timestamp_ns(), s.config->name, scan->height,
+                                  scan->width);
+    }
+    out.data_->scan = std::move(scan);
+    out.data_->project_ms = ms_since(t0);
+    return out;
+  }
+
+  StepResult step(ProjectedScan projected, const std::optional<Eigen::Matrix4d>& prediction) {
     const auto t_start = Clock::now();
+    ProjectedScan::Data& in = *projected.data_;
+    const LidarScan& scan = *in.scan;
     StepResult r;
-    r.has_step = scan_prev.has_value();
+    r.has_step = scan_prev != nullptr;
+    r.times.project_ms = in.project_ms;
     lvo_motion_hint hint{};
     hint.struct_size = sizeof(lvo_motion_hint);
     hint.has_prediction = prediction.has_value();
     sdk::to_array(prediction.value_or(Eigen::Matrix4d::Identity()), hint.T_prev_cur);
 
     for (NodeState& s : nodes) s.produced = false;
-    const lvo_scan_view view = make_scan_view(scan);
-    // Projectors first and always: the next scan needs this scan's images even if this step fails.
-    for (NodeState& s : nodes)
-      if (s.projector) run_projector(s, view, scan, r);
+    // Install this scan's images: cur becomes prev, the projected frame becomes cur, and the
+    // frame that falls out goes back to project() for reuse.
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      NodeState& s = nodes[i];
+      if (!s.projector) continue;
+      std::swap(s.frame_prev, s.frame_cur);
+      std::swap(s.frame_cur, in.frames[i]);
+      s.produced = true;
+    }
+    {
+      const std::lock_guard<std::mutex> lock(spare_mutex);
+      if (spare_frames.size() < 4) spare_frames.push_back(std::move(in.frames));
+    }
 
     if (r.has_step) {
       for (NodeState& s : nodes) {
@@ -268,26 +307,49 @@ struct Pipeline::Impl {
       }
       if (!r.ok && r.failure.empty()) r.failure = "the output node '" + config.output_node + "' produced no pose";
     }
-    scan_prev = std::move(scan);
-    r.times.total_ms = ms_since(t_start);
+    scan_prev = std::move(in.scan);
+    // Projection ran earlier (maybe on another thread): its time is added, not the gap between.
+    r.times.total_ms = in.project_ms + ms_since(t_start);
     return r;
   }
 };
+
+ProjectedScan::ProjectedScan() = default;
+ProjectedScan::~ProjectedScan() = default;
+ProjectedScan::ProjectedScan(ProjectedScan&&) noexcept = default;
+ProjectedScan& ProjectedScan::operator=(ProjectedScan&&) noexcept = default;
+const LidarScan& ProjectedScan::scan() const { return *data_->scan; }
+double ProjectedScan::project_ms() const { return data_->project_ms; }
 
 Pipeline::Pipeline(const PipelineConfig& config) : impl_(std::make_unique<Impl>(config)) {}
 Pipeline::~Pipeline() = default;
 
 StepResult Pipeline::process(LidarScan scan, const std::optional<Eigen::Matrix4d>& T_prev_cur_predicted) {
-  return impl_->process(std::move(scan), T_prev_cur_predicted);
+  return process(std::make_shared<const LidarScan>(std::move(scan)), T_prev_cur_predicted);
 }
 
-const LidarScan* Pipeline::last_scan() const { return impl_->scan_prev ? &*impl_->scan_prev : nullptr; }
+StepResult Pipeline::process(std::shared_ptr<const LidarScan> scan,
+                             const std::optional<Eigen::Matrix4d>& T_prev_cur_predicted) {
+  return step(project(std::move(scan)), T_prev_cur_predicted);
+}
+
+ProjectedScan Pipeline::project(std::shared_ptr<const LidarScan> scan) {
+  if (!scan) throw PluginError("internal: Pipeline::project on a null scan");
+  return impl_->project(std::move(scan));
+}
+
+StepResult Pipeline::step(ProjectedScan projected, const std::optional<Eigen::Matrix4d>& T_prev_cur_predicted) {
+  if (!projected.data_ || !projected.data_->scan) throw PluginError("internal: Pipeline::step on an empty ProjectedScan");
+  return impl_->step(std::move(projected), T_prev_cur_predicted);
+}
+
+const LidarScan* Pipeline::last_scan() const { return impl_->scan_prev.get(); }
 
 void Pipeline::reset() {
   impl_->scan_prev.reset();
   for (NodeState& s : impl_->nodes) {
-    s.frame_prev = ImageFrame();
-    s.frame_cur = ImageFrame();
+    s.frame_prev.invalidate();  // keeps the pixel buffers for the next sequence
+    s.frame_cur.invalidate();
     for (host::PluginInstance* p : {static_cast<host::PluginInstance*>(s.projector.get()),
                                     static_cast<host::PluginInstance*>(s.frontend.get()),
                                     static_cast<host::PluginInstance*>(s.rejector.get()),

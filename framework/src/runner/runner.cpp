@@ -9,7 +9,7 @@
 #include "lvo/errors.hpp"
 #include "lvo/map/voxel_map.hpp"
 #include "lvo/pipeline/pipeline.hpp"
-#include "lvo/runner/motion_model.hpp"
+#include "lvo/runner/odometry.hpp"
 #include "lvo/runner/trajectory_writers.hpp"
 #include "runner/progress.hpp"
 
@@ -40,51 +40,41 @@ RunSummary run_odometry(const PipelineConfig& config, const RunOptions& options)
   fs::create_directories(options.output_dir, ec);
   if (ec) throw InputError(options.output_dir + ": cannot create output folder: " + ec.message());
 
-  Pipeline pipeline(config);  // plugins refuse bad params here, before any file is touched
+  // Plugins refuse bad params here, before any file is touched.
+  const auto odometry_ptr = std::make_unique<Odometry>(config);
   auto source = open_scan_source(options.input_path, options.source);
   spdlog::info("input: {}", source->describe());
   spdlog::info("config: {} ({} nodes, output '{}')", config.file, config.nodes.size(), config.output_node);
 
   TrajectoryWriter trajectory(options.output_dir);
   DiagnosticsWriter diagnostics(options.output_dir);
-  ConstantVelocity motion;
   Progress progress(options.progress);
   RunSummary summary;
   std::optional<VoxelMap> map;
   if (!options.map_path.empty()) map.emplace(options.map_voxel_m, options.map_max_points);
 
-  Eigen::Matrix4d T_world_sensor = Eigen::Matrix4d::Identity();
-  double t_prev_s = 0.0;
-  while (options.max_scans == 0 || summary.scans < options.max_scans) {
+  // threads >= 2: decode and projection of scan k+1 overlap the rest of scan k (same results).
+  Odometry& odometry = *odometry_ptr;
+  uint64_t produced = 0;
+  const std::function<std::optional<ProjectedScan>()> produce = [&]() -> std::optional<ProjectedScan> {
+    if (options.max_scans != 0 && produced >= options.max_scans) return std::nullopt;
     std::optional<LidarScan> scan = source->next();
-    if (!scan) break;
-    const uint64_t index = scan->scan_index;
-    const double t_s = static_cast<double>(scan->timestamp_ns()) * 1e-9;
-    const double dt_s = summary.scans ? t_s - t_prev_s : 0.0;
-    const std::optional<Eigen::Matrix4d> predicted = motion.predict(dt_s);
-
-    StepResult step = pipeline.process(std::move(*scan), predicted);
-    summary.pipeline_ms_total += step.times.total_ms;
-    std::string status = "first";
-    if (step.has_step && step.ok) {
-      status = "ok";
-      ++summary.steps_ok;
-      motion.update(step.T_prev_cur, dt_s);
-    } else if (step.has_step) {
-      // Never an unflagged identity: predict from the last good motion (identity only if none yet).
-      status = "fallback";
-      ++summary.fallbacks;
-      step.T_prev_cur = predicted.value_or(Eigen::Matrix4d::Identity());
-      spdlog::warn("scan {}: step failed ({}); using the constant-velocity prediction", index, step.failure);
-    }
-    T_world_sensor = T_world_sensor * step.T_prev_cur;
-    trajectory.write(t_s, T_world_sensor);
-    if (map) map->insert(*pipeline.last_scan(), T_world_sensor);
-    diagnostics.write(index, t_s, status, step);
+    if (!scan) return std::nullopt;
+    ++produced;
+    return odometry.prepare(std::make_shared<const LidarScan>(std::move(*scan)));
+  };
+  const std::function<void(ProjectedScan&&)> consume = [&](ProjectedScan&& projected) {
+    const ScanRecord rec = odometry.finish(std::move(projected));
+    summary.pipeline_ms_total += rec.step.times.total_ms;
+    if (rec.status == "ok") ++summary.steps_ok;
+    if (rec.status == "fallback") ++summary.fallbacks;
+    trajectory.write(rec.timestamp_s, rec.T_world_sensor);
+    if (map) map->insert(*odometry.pipeline().last_scan(), rec.T_world_sensor);
+    diagnostics.write(rec.scan_index, rec.timestamp_s, rec.status, rec.step);
     ++summary.scans;
-    t_prev_s = t_s;
     progress.update(summary.scans, summary.fallbacks);
-  }
+  };
+  run_two_stage<ProjectedScan>(options.threads, produce, consume);
   progress.finish();
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (summary.scans == 0) throw InputError(options.input_path + ": no complete scan in the input");

@@ -36,6 +36,25 @@ struct StepResult {
   StageTimes times;
 };
 
+/// A scan with the images its projector nodes made of it: the first half of Pipeline::process.
+/// Projection needs neither the motion hint nor the previous step's result, so a pipelined
+/// runner makes the ProjectedScan of scan k+1 on one thread while step() of scan k runs on
+/// another (each plugin instance is still called from one thread at a time).
+class ProjectedScan {
+ public:
+  ProjectedScan();
+  ~ProjectedScan();
+  ProjectedScan(ProjectedScan&&) noexcept;
+  ProjectedScan& operator=(ProjectedScan&&) noexcept;
+  const LidarScan& scan() const;
+  double project_ms() const;  ///< wall time of the projector calls
+
+ private:
+  friend class Pipeline;
+  struct Data;
+  std::unique_ptr<Data> data_;
+};
+
 class Pipeline {
  public:
   /// Creates one plugin instance per node. Throws ConfigError if a plugin refuses its params.
@@ -48,6 +67,15 @@ class Pipeline {
   /// stages as a hint. Recoverable problems (too few matches/inliers, degenerate geometry, an
   /// implausible step) give ok = false with the reason; InputError/PluginError propagate.
   StepResult process(LidarScan scan, const std::optional<Eigen::Matrix4d>& T_prev_cur_predicted);
+  /// The same without copying a scan the caller keeps (e.g. preloaded scans of a benchmark).
+  StepResult process(std::shared_ptr<const LidarScan> scan, const std::optional<Eigen::Matrix4d>& T_prev_cur_predicted);
+
+  /// process() in two halves: project() runs the projector nodes only; step() runs the rest on
+  /// the result. process(s, p) == step(project(s), p). project() of the next scan may run on
+  /// another thread concurrently with step() of this one; calls of each half must come in
+  /// scan order, and project() must not run concurrently with itself or reset().
+  ProjectedScan project(std::shared_ptr<const LidarScan> scan);
+  StepResult step(ProjectedScan projected, const std::optional<Eigen::Matrix4d>& T_prev_cur_predicted);
 
   /// Forget all state (the next scan starts a new sequence).
   void reset();

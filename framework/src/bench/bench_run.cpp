@@ -1,0 +1,118 @@
+// The benchmark loop: Odometry (the runner's per-scan logic) over preloaded or streamed scans,
+// 1 or 2 threads, with the per-stage figures taken from each scan's StepResult.times.
+#include <chrono>
+
+#include <opencv2/core.hpp>
+#include <spdlog/spdlog.h>
+
+#include "bench/process_stats.hpp"
+#include "lvo/bench/bench.hpp"
+#include "lvo/errors.hpp"
+#include "lvo/runner/odometry.hpp"
+
+namespace lvo::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Samples {
+  std::vector<double> decode, project, detect, match, lift, reject, solve, total;
+  void add(const StageTimes& t) {
+    project.push_back(t.project_ms);
+    detect.push_back(t.detect_ms);
+    match.push_back(t.match_ms);
+    lift.push_back(t.lift_ms);
+    reject.push_back(t.reject_ms);
+    solve.push_back(t.solve_ms);
+    total.push_back(t.total_ms);
+  }
+};
+
+}  // namespace
+
+BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
+  if (o.threads < 1 || o.threads > 2) throw InputError("bench: --threads must be 1 or 2");
+  if (o.repeat < 1) throw InputError("bench: --repeat must be >= 1");
+  // Single-thread figures must be single thread: OpenCV's pool (shared by the plugins, which
+  // load the same libopencv_core) runs its parallel loops inline. With 2 threads the only
+  // parallelism is the pipelining, so 1 vs 2 threads compares like with like.
+  cv::setNumThreads(1);
+
+  BenchResult r;
+  r.config = config.file;
+  r.input = o.input_path;
+  r.mode = o.stream ? "stream" : "preloaded";
+  r.machine = machine_description();
+  r.threads = o.threads;
+  r.repeat = o.repeat;
+  r.opencv_threads = cv::getNumThreads();
+  r.loadavg_start = loadavg_1min();
+
+  Samples samples;
+  std::vector<std::shared_ptr<const LidarScan>> scans;
+  if (!o.stream) {
+    PreloadedInput in = preload(o.input_path, o.source, o.max_scans);
+    spdlog::info("input: {} ({} scans preloaded)", in.describe, in.scans.size());
+    samples.decode = in.decode_ms;
+    scans = std::move(in.scans);
+    if (o.synthetic_yaw_px != 0 && scans.size() == 1) {
+      spdlog::info("single-scan input: {} scans rotated by {} columns per step (exact yaw)", o.synthetic_scans,
+                   o.synthetic_yaw_px);
+      scans = make_yaw_sequence(*scans.front(), o.synthetic_yaw_px, o.synthetic_scans);
+    }
+    for (const auto& s : scans) r.input_mb += static_cast<double>(scan_bytes(*s)) / (1024.0 * 1024.0);
+  } else if (o.synthetic_yaw_px != 0) {
+    throw InputError("bench: the synthetic yaw sequence needs preloaded scans (drop --stream)");
+  }
+
+  Odometry odometry(config);
+  const double cpu0 = cpu_seconds();
+  const auto t0 = Clock::now();
+  const std::function<void(ProjectedScan&&)> consume = [&](ProjectedScan&& projected) {
+    const ScanRecord rec = odometry.finish(std::move(projected));
+    ++r.scans;
+    if (rec.status == "fallback") ++r.fallbacks;
+    if (!rec.step.has_step) return;
+    ++r.steps;
+    samples.add(rec.step.times);
+  };
+  for (int pass = 0; pass < o.repeat; ++pass) {
+    odometry.reset();  // each pass is its own sequence: the last -> first step is not a motion
+    if (o.stream) {
+      auto source = open_scan_source(o.input_path, o.source);
+      if (pass == 0) spdlog::info("input: {} (streamed)", source->describe());
+      uint64_t n = 0;
+      run_two_stage<ProjectedScan>(o.threads, [&]() -> std::optional<ProjectedScan> {
+        if (o.max_scans != 0 && n >= o.max_scans) return std::nullopt;
+        const auto td = Clock::now();
+        std::optional<LidarScan> scan = source->next();
+        if (!scan) return std::nullopt;
+        ++n;
+        samples.decode.push_back(std::chrono::duration<double, std::milli>(Clock::now() - td).count());
+        return odometry.prepare(std::make_shared<const LidarScan>(std::move(*scan)));
+      }, consume);
+    } else {
+      size_t next = 0;
+      run_two_stage<ProjectedScan>(o.threads, [&]() -> std::optional<ProjectedScan> {
+        if (next >= scans.size()) return std::nullopt;
+        return odometry.prepare(scans[next++]);
+      }, consume);
+    }
+    if (pass == 0) r.rss_after_first_pass_mb = rss_mb();
+  }
+  r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.cpu_s = cpu_seconds() - cpu0;
+  if (r.scans == 0) throw InputError(o.input_path + ": no complete scan in the input");
+  r.scans_per_s = r.wall_s > 0 ? static_cast<double>(r.scans) / r.wall_s : 0.0;
+  r.rss_end_mb = rss_mb();
+  r.peak_rss_mb = peak_rss_mb();
+  r.loadavg_end = loadavg_1min();
+  r.stages = {{"decode", stat_of(samples.decode)}, {"project", stat_of(samples.project)},
+              {"detect", stat_of(samples.detect)}, {"match", stat_of(samples.match)},
+              {"lift", stat_of(samples.lift)},     {"reject", stat_of(samples.reject)},
+              {"solve", stat_of(samples.solve)},   {"total", stat_of(samples.total)}};
+  return r;
+}
+
+}  // namespace lvo::bench

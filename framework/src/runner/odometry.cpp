@@ -1,0 +1,44 @@
+#include "lvo/runner/odometry.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace lvo {
+
+Odometry::Odometry(const PipelineConfig& config) : pipeline_(config) {}
+
+ScanRecord Odometry::process(std::shared_ptr<const LidarScan> scan) { return finish(prepare(std::move(scan))); }
+
+ScanRecord Odometry::finish(ProjectedScan projected) {
+  ScanRecord rec;
+  rec.scan_index = projected.scan().scan_index;
+  rec.timestamp_s = static_cast<double>(projected.scan().timestamp_ns()) * 1e-9;
+  const double dt_s = scans_ ? rec.timestamp_s - t_prev_s_ : 0.0;
+  const std::optional<Eigen::Matrix4d> predicted = motion_.predict(dt_s);
+
+  rec.step = pipeline_.step(std::move(projected), predicted);
+  rec.status = "first";
+  if (rec.step.has_step && rec.step.ok) {
+    rec.status = "ok";
+    motion_.update(rec.step.T_prev_cur, dt_s);
+  } else if (rec.step.has_step) {
+    // Never an unflagged identity: predict from the last good motion (identity only if none yet).
+    rec.status = "fallback";
+    rec.step.T_prev_cur = predicted.value_or(Eigen::Matrix4d::Identity());
+    spdlog::warn("scan {}: step failed ({}); using the constant-velocity prediction", rec.scan_index, rec.step.failure);
+  }
+  T_world_sensor_ = T_world_sensor_ * rec.step.T_prev_cur;
+  rec.T_world_sensor = T_world_sensor_;
+  ++scans_;
+  t_prev_s_ = rec.timestamp_s;
+  return rec;
+}
+
+void Odometry::reset() {
+  pipeline_.reset();
+  motion_.reset();
+  T_world_sensor_ = Eigen::Matrix4d::Identity();
+  t_prev_s_ = 0;
+  scans_ = 0;
+}
+
+}  // namespace lvo
