@@ -14,7 +14,16 @@ namespace {
 const std::vector<OptionSpec>& run_options() {
   static const std::vector<OptionSpec> specs = {
       {"config", 'c', true, "pipeline YAML (e.g. configs/default.yaml)", "FILE"},
-      {"input", 'i', true, "recording: Ouster pcap", "PATH"},
+      {"input", 'i', true, "input: Ouster pcap, ROS1 bag, KITTI/PCD/PLY folder, or udp://HOST:PORT (live sensor)", "PATH"},
+      {"format", 0, true, "input format instead of detecting it: pcap|bag|kitti|pcd|ply|udp", "FMT"},
+      {"topic", 0, true, "bag topic (default: first PointCloud2 topic, else first lidar packet topic)", "TOPIC"},
+      {"staggered", 0, true, "PointCloud2 columns: auto (detect), yes, no (default auto)", "MODE"},
+      {"beam-rows", 0, true, "organizing KITTI/PCD/PLY clouds: rows (default kitti 64, else 128)", "N"},
+      {"beam-columns", 0, true, "organizing clouds: columns (default 1024)", "N"},
+      {"beam-fov-up", 0, true, "organizing clouds: top row elevation, deg (default kitti 2, else 22.5)", "DEG"},
+      {"beam-fov-down", 0, true, "organizing clouds: bottom row elevation, deg (default kitti -24.8, else -22.5)", "DEG"},
+      {"beam-rate", 0, true, "organizing clouds: scan rate for timestamps without times.txt (default 10)", "HZ"},
+      {"idle-timeout", 0, true, "udp://: end the run after this many seconds without packets (default: until Ctrl-C)", "S"},
       {"meta", 'm', true, "metadata JSON (default: <input stem>.json next to the input)", "JSON"},
       {"output", 'o', true, "output folder (created): trajectory.tum, trajectory.kitti, diagnostics.csv", "DIR"},
       {"max-scans", 0, true, "stop after N scans (default: all)", "N"},
@@ -42,6 +51,15 @@ int cmd_run(const std::vector<std::string>& argv) {
   options.output_dir = args.require("output");
   options.source.metadata_path = args.get("meta").value_or("");
   options.source.max_missing_column_fraction = args.get_double("max-missing-columns", 0.1);
+  options.source.format = args.get("format").value_or("");
+  options.source.topic = args.get("topic").value_or("");
+  options.source.staggered = args.get("staggered").value_or("auto");
+  options.source.beam_model.rows = static_cast<int>(args.get_int("beam-rows", 0));
+  options.source.beam_model.columns = static_cast<int>(args.get_int("beam-columns", 0));
+  options.source.beam_model.fov_up_deg = args.get_double("beam-fov-up", options.source.beam_model.fov_up_deg);
+  options.source.beam_model.fov_down_deg = args.get_double("beam-fov-down", options.source.beam_model.fov_down_deg);
+  options.source.beam_model.frame_rate_hz = args.get_double("beam-rate", 0.0);
+  options.source.live_idle_timeout_s = args.get_double("idle-timeout", 0.0);
   options.max_scans = static_cast<uint64_t>(std::max(0LL, args.get_int("max-scans", 0)));
   options.progress = !args.has("no-progress");
   options.map_path = args.get("map").value_or("");
