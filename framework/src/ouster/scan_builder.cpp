@@ -30,6 +30,10 @@ std::vector<int64_t> fill_column_timestamps(const RawFrame& raw, double frame_ra
   return ts;
 }
 
+// One pass per row over the staggered fields, writing every channel straight to its
+// destaggered place (no temporaries, no modulo per pixel). The arithmetic is the same as
+// destagger() after cartesian(): range_m = float(range_mm * 0.001), xyz = float(r * 0.001 *
+// direction + offset) for valid pixels, zeros elsewhere.
 LidarScan make_lidar_scan(const RawFrame& raw, const std::shared_ptr<const SensorInfo>& sensor, const XyzLut& lut,
                           uint64_t scan_index) {
   LidarScan scan;
@@ -40,34 +44,43 @@ LidarScan make_lidar_scan(const RawFrame& raw, const std::shared_ptr<const Senso
   scan.frame_id = raw.frame_id;
   scan.scan_index = scan_index;
   scan.sensor = sensor;
-  const std::span<const int> shifts(sensor->pixel_shift_by_row);
+  const std::vector<int>& shifts = sensor->pixel_shift_by_row;
 
   scan.column_valid.resize(static_cast<std::size_t>(W));
   for (int m = 0; m < W; ++m) scan.column_valid[m] = raw.column_ok(m) ? 1 : 0;
   scan.column_timestamp_ns = fill_column_timestamps(raw, sensor->frame_rate_hz);
 
-  std::vector<float> range_m(n);
-  std::vector<uint8_t> valid(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const bool ok = raw.range_mm[k] > 0 && scan.column_valid[k % static_cast<std::size_t>(W)];
-    valid[k] = ok ? 1 : 0;
-    range_m[k] = ok ? static_cast<float>(raw.range_mm[k] * 0.001) : 0.0f;
-  }
-  scan.range_m = destaggered(range_m, H, W, shifts);
-  scan.valid = destaggered(valid, H, W, shifts);
-  scan.signal = destaggered(raw.signal, H, W, shifts);
-  scan.near_ir = destaggered(raw.near_ir, H, W, shifts);
-  if (!raw.reflectivity.empty()) {
-    const std::vector<uint16_t> refl(raw.reflectivity.begin(), raw.reflectivity.end());
-    scan.reflectivity = destaggered(refl, H, W, shifts);
-  }
+  scan.range_m.assign(n, 0.0f);
+  scan.valid.assign(n, 0);
+  scan.xyz_m.assign(n * 3, 0.0f);
+  const bool has_signal = !raw.signal.empty(), has_nir = !raw.near_ir.empty(), has_refl = !raw.reflectivity.empty();
+  if (has_signal) scan.signal.assign(n, 0);
+  if (has_nir) scan.near_ir.assign(n, 0);
+  if (has_refl) scan.reflectivity.assign(n, 0);
+  const bool lut_ok = lut.direction.size() >= 3 * n && lut.offset_m.size() >= 3 * n;
+  const uint8_t* column_valid = scan.column_valid.data();
 
-  std::vector<float> xyz(n * 3, 0.0f);
-  cartesian(lut, raw.range_mm, xyz);
-  for (std::size_t k = 0; k < n; ++k)
-    if (!valid[k]) xyz[3 * k] = xyz[3 * k + 1] = xyz[3 * k + 2] = 0.0f;
-  scan.xyz_m.resize(n * 3);
-  destagger<float>(xyz, scan.xyz_m, H, W, shifts, 3);
+  // Rows without a shift entry stay zero, as destagger() leaves them.
+  for (int u = 0; u < H && static_cast<std::size_t>(u) < shifts.size(); ++u) {
+    const std::size_t row = static_cast<std::size_t>(u) * static_cast<std::size_t>(W);
+    const int shift = destaggered_column(0, shifts[u], W);  // in [0, W)
+    const uint32_t* range_mm = raw.range_mm.data() + row;
+    // Staggered column m goes to m + shift, wrapping once: two contiguous runs.
+    for (int m = 0, d = shift; m < W; ++m, d = (d + 1 == W) ? 0 : d + 1) {
+      const std::size_t src = row + static_cast<std::size_t>(m), dst = row + static_cast<std::size_t>(d);
+      if (has_signal) scan.signal[dst] = raw.signal[src];
+      if (has_nir) scan.near_ir[dst] = raw.near_ir[src];
+      if (has_refl) scan.reflectivity[dst] = raw.reflectivity[src];
+      const uint32_t r = range_mm[m];
+      if (r == 0 || !column_valid[m]) continue;
+      scan.valid[dst] = 1;
+      scan.range_m[dst] = static_cast<float>(r * 0.001);
+      if (!lut_ok) continue;
+      const double r_m = r * 0.001;
+      for (int c = 0; c < 3; ++c)
+        scan.xyz_m[3 * dst + c] = static_cast<float>(r_m * lut.direction[3 * src + c] + lut.offset_m[3 * src + c]);
+    }
+  }
   return scan;
 }
 
