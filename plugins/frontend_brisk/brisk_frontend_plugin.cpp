@@ -12,16 +12,16 @@ using namespace lvo::image;
 class BriskFrontend final : public lvo::sdk::FeatureFrontend {
  public:
   static constexpr const char* kName = "brisk";
-  static constexpr const char* kVersion = "1.0.0";
+  static constexpr const char* kVersion = "1.1.0";
   static constexpr const char* kDescription =
       "BRISK features on valid pixels, grid-bucketed, Hamming kNN + ratio test / cross-check; seam-aware.";
   static std::vector<lvo::sdk::ParamSpec> parameters() { return brisk_param_specs(); }
 
   explicit BriskFrontend(const lvo::sdk::Params& params) : impl_(make_brisk_frontend(params)) {}
 
-  void match(const lvo_frame_view& prev, const lvo_frame_view& cur, const lvo_motion_hint* /*hint: unused*/,
+  void match(const lvo_frame_view& prev, const lvo_frame_view& cur, const lvo_motion_hint* hint,
              lvo_correspondences_2d_out& out) override {
-    run_frontend(impl_, buffer_, prev, cur, out);
+    run_frontend(impl_, buffer_, prev, cur, hint, out);
   }
   void reset() override { impl_.reset(); }
 

@@ -1,6 +1,7 @@
 #include "descriptor_frontend.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -16,14 +17,19 @@ namespace {
 constexpr int kRefineWindowPx = 11;      // LK window for the refinement, level-0 pixels
 constexpr double kMaxRefineStepPx = 2.0;  // more than the coarsest level's quantisation: not the same patch
 
+constexpr int kRefineLevels = 1;          // pyramid levels above full resolution for the refinement
+
 // Detectors report keypoints on their pyramid level's grid: at level l positions are quantised
 // to scale^l pixels, so a match's displacement can be off by more than a pixel. One Lucas-Kanade
 // solve per match, started at the matched position, moves cur to where prev's patch really is
-// (sub-pixel). Matches LK cannot confirm nearby keep their detected positions.
-void refine_matches(const PaddedFrame& prev, const PaddedFrame& cur, const cv::Mat& cur_mask,
-                    std::vector<PixelMatch>& matches) {
+// (sub-pixel). Matches LK cannot confirm nearby keep their detected positions. The pyramids
+// (with derivatives) are built once per frame and reused when cur becomes prev.
+void refine_matches(const PaddedFrame& prev, const std::vector<cv::Mat>& prev_pyr, const PaddedFrame& cur,
+                    const std::vector<cv::Mat>& cur_pyr, const cv::Mat& cur_mask, std::vector<PixelMatch>& matches) {
   if (matches.empty()) return;
   std::vector<cv::Point2f> p0, p1;
+  p0.reserve(matches.size());
+  p1.reserve(matches.size());
   for (const PixelMatch& m : matches) {
     p0.push_back(prev.to_padded(m.prev));
     p1.push_back(cur.to_padded(m.cur));
@@ -32,13 +38,18 @@ void refine_matches(const PaddedFrame& prev, const PaddedFrame& cur, const cv::M
   std::vector<uint8_t> ok;
   std::vector<float> err;
   const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.01);
-  cv::calcOpticalFlowPyrLK(prev.image, cur.image, p0, p1, ok, err, cv::Size(kRefineWindowPx, kRefineWindowPx), 1,
+  cv::calcOpticalFlowPyrLK(prev_pyr, cur_pyr, p0, p1, ok, err, cv::Size(kRefineWindowPx, kRefineWindowPx), kRefineLevels,
                            stop, cv::OPTFLOW_USE_INITIAL_FLOW);
   for (size_t i = 0; i < matches.size(); ++i) {
     const cv::Point2f refined = cur.to_original(p1[i]);
     if (ok[i] && cv::norm(p1[i] - detected[i]) <= kMaxRefineStepPx && usable_at(cur_mask, refined))
       matches[i].cur = refined;
   }
+}
+
+void build_lk_pyramid(const cv::Mat& image, std::vector<cv::Mat>& pyramid) {
+  if (!pyramid.empty() || image.empty()) return;
+  cv::buildOpticalFlowPyramid(image, pyramid, cv::Size(kRefineWindowPx, kRefineWindowPx), kRefineLevels);
 }
 
 }  // namespace
@@ -59,25 +70,41 @@ void DescriptorFrontend::reset() {
   num_prev_ = num_cur_ = frames_detected_ = 0;
 }
 
-const std::vector<PixelMatch>& DescriptorFrontend::match(const FrameImage& prev, const FrameImage& cur) {
+const std::vector<PixelMatch>& DescriptorFrontend::match(const FrameImage& prev, const FrameImage& cur,
+                                                         const MotionPrediction& prediction) {
   require_same_size(prev, cur);
-  const DescribedFrame p = described(prev);
-  const DescribedFrame c = prev.id == cur.id ? p : described(cur);
-  cached_ = c;
-  num_prev_ = p.features.keypoints.size();
-  num_cur_ = c.features.keypoints.size();
-  matches_ = match_features(p.features, c.features, config_.matching, cur.image.cols);
-  if (config_.subpixel) refine_matches(p.padded, c.padded, c.mask, matches_);
+  detect_ms_ = 0;
+  described(prev, prev_);
+  if (prev.id == cur.id)
+    cur_ = prev_;
+  else
+    described(cur, cur_);
+  num_prev_ = prev_.features.keypoints.size();
+  num_cur_ = cur_.features.keypoints.size();
+  matches_ = match_features(prev_.features, cur_.features, config_.matching, cur.image.cols, prediction);
+  if (config_.subpixel && !matches_.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    build_lk_pyramid(prev_.padded.image, prev_.lk_pyramid);
+    build_lk_pyramid(cur_.padded.image, cur_.lk_pyramid);
+    detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    refine_matches(prev_.padded, prev_.lk_pyramid, cur_.padded, cur_.lk_pyramid, cur_.mask, matches_);
+  }
+  cached_ = std::move(cur_);  // next call's prev; cur_ is refilled then
   return matches_;
 }
 
 FeatureSet DescriptorFrontend::detect_and_describe(const FrameImage& frame) { return describe(frame).features; }
 
-DescriptorFrontend::DescribedFrame DescriptorFrontend::described(const FrameImage& frame) {
+void DescriptorFrontend::described(const FrameImage& frame, DescribedFrame& out) {
   if (cached_ && cached_->id == frame.id && cached_->padded.width == frame.image.cols &&
-      cached_->padded.height == frame.image.rows)
-    return *cached_;
-  return describe(frame);
+      cached_->padded.height == frame.image.rows) {
+    out = std::move(*cached_);
+    cached_.reset();
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  out = describe(frame);
+  detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 DescriptorFrontend::DescribedFrame DescriptorFrontend::describe(const FrameImage& frame) {

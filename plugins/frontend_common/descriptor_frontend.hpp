@@ -10,6 +10,7 @@
 
 #include "descriptor_matching.hpp"
 #include "frame_input.hpp"
+#include "motion_prediction.hpp"
 #include "wrap_padding.hpp"
 
 namespace lvo::image {
@@ -28,8 +29,11 @@ class DescriptorFrontend {
   /// `band_px`: wrap/mirror band the detector needs (see feature_detectors.hpp).
   DescriptorFrontend(cv::Ptr<cv::Feature2D> detector, int band_px, const DescriptorFrontendConfig& config);
 
-  /// Correspondences prev -> cur, valid until the next call.
-  const std::vector<PixelMatch>& match(const FrameImage& prev, const FrameImage& cur);
+  /// Correspondences prev -> cur, valid until the next call. With a prediction (and
+  /// matching.search_radius_px > 0) each prev feature is compared with the cur features near
+  /// its predicted position only.
+  const std::vector<PixelMatch>& match(const FrameImage& prev, const FrameImage& cur,
+                                       const MotionPrediction& prediction = {});
   void reset();
 
   /// Features of one frame (detected and described, original-image coordinates).
@@ -39,6 +43,8 @@ class DescriptorFrontend {
   size_t num_features_cur() const { return num_cur_; }
   /// How many frames went through the detector since construction/reset (cache diagnostics).
   size_t frames_detected() const { return frames_detected_; }
+  /// Milliseconds the last match() spent detecting and describing (0 when both frames were cached).
+  double detect_ms() const { return detect_ms_; }
 
  private:
   struct DescribedFrame {
@@ -46,16 +52,20 @@ class DescriptorFrontend {
     FeatureSet features;
     PaddedFrame padded;  // kept for the sub-pixel refinement of matches
     cv::Mat mask;        // the frame's usable pixels: refined positions must stay on them
+    std::vector<cv::Mat> lk_pyramid;  // of padded.image, built once per frame for the refinement
   };
+  void refine(const DescribedFrame& prev, DescribedFrame& cur);
   DescribedFrame describe(const FrameImage& frame);
-  DescribedFrame described(const FrameImage& frame);  // from the cache when frame.id is the last cur
+  void described(const FrameImage& frame, DescribedFrame& out);  // from the cache when frame.id is the last cur
 
   cv::Ptr<cv::Feature2D> detector_;
   int band_px_;
   DescriptorFrontendConfig config_;
   std::optional<DescribedFrame> cached_;
+  DescribedFrame prev_, cur_;  // of the current call (buffers reused across calls)
   std::vector<PixelMatch> matches_;
   size_t num_prev_ = 0, num_cur_ = 0, frames_detected_ = 0;
+  double detect_ms_ = 0;
 };
 
 }  // namespace lvo::image

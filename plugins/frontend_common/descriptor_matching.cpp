@@ -48,56 +48,120 @@ inline int hamming(const uint8_t* a, const uint8_t* b, size_t words, size_t tail
   return d;
 }
 
-// The hot loop; built twice where possible so CPUs with POPCNT use it (the x86-64 baseline
+// Per-pair update of both directions' best candidates.
+inline void consider(PairScan& s, size_t i, size_t j, int d) {
+  if (d < s.best_dist[i]) {
+    s.second_dist[i] = s.best_dist[i];
+    s.best_dist[i] = d;
+    s.best_cur[i] = static_cast<int>(j);
+  } else if (d < s.second_dist[i]) {
+    s.second_dist[i] = d;
+  }
+  if (d < s.best_prev_dist[j]) {
+    s.best_prev_dist[j] = d;
+    s.best_prev[j] = static_cast<int>(i);
+  }
+}
+
+void reset_scan(PairScan& s, size_t n_prev, size_t n_cur) {
+  const int far = std::numeric_limits<int>::max();
+  s.best_cur.assign(n_prev, kNoMatch);
+  s.best_dist.assign(n_prev, far);
+  s.second_dist.assign(n_prev, far);
+  s.best_prev.assign(n_cur, kNoMatch);
+  s.best_prev_dist.assign(n_cur, far);
+}
+
+// The hot loops; built twice where possible so CPUs with POPCNT use it (the x86-64 baseline
 // lacks it and std::popcount would otherwise be a bit-twiddling sequence).
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
 __attribute__((target_clones("popcnt", "default")))
 #endif
 void scan_pairs(const cv::Mat& a, const cv::Mat& b, const Gate& gate, PairScan& s) {
   const size_t words = static_cast<size_t>(a.cols) / 8, tail = static_cast<size_t>(a.cols) % 8;
-  const int far = std::numeric_limits<int>::max();
-  s.best_cur.assign(static_cast<size_t>(a.rows), kNoMatch);
-  s.best_dist.assign(static_cast<size_t>(a.rows), far);
-  s.second_dist.assign(static_cast<size_t>(a.rows), far);
-  s.best_prev.assign(static_cast<size_t>(b.rows), kNoMatch);
-  s.best_prev_dist.assign(static_cast<size_t>(b.rows), far);
+  reset_scan(s, static_cast<size_t>(a.rows), static_cast<size_t>(b.rows));
   for (int i = 0; i < a.rows; ++i) {
     const uint8_t* da = a.ptr<uint8_t>(i);
     const size_t pi = static_cast<size_t>(i);
     for (int j = 0; j < b.rows; ++j) {
       const size_t cj = static_cast<size_t>(j);
       if (!gate.allows(pi, cj)) continue;
-      const int d = hamming(da, b.ptr<uint8_t>(j), words, tail);
-      if (d < s.best_dist[pi]) {
-        s.second_dist[pi] = s.best_dist[pi];
-        s.best_dist[pi] = d;
-        s.best_cur[pi] = j;
-      } else if (d < s.second_dist[pi]) {
-        s.second_dist[pi] = d;
-      }
-      if (d < s.best_prev_dist[cj]) {
-        s.best_prev_dist[cj] = d;
-        s.best_prev[cj] = i;
-      }
+      consider(s, pi, cj, hamming(da, b.ptr<uint8_t>(j), words, tail));
     }
   }
 }
 
-}  // namespace
+// Cur features binned in square cells of the search radius: the window around any point
+// overlaps at most 3 x 3 cells (columns wrap).
+class FeatureGrid {
+ public:
+  FeatureGrid(const std::vector<cv::KeyPoint>& kps, int width, int height, float cell_px)
+      : cell_px_(cell_px),
+        cols_(std::max(1, static_cast<int>(std::ceil(static_cast<float>(width) / cell_px)))),
+        rows_(std::max(1, static_cast<int>(std::ceil(static_cast<float>(height) / cell_px)))),
+        start_(static_cast<size_t>(cols_ * rows_) + 1, 0) {
+    std::vector<int> cell(kps.size());
+    for (size_t j = 0; j < kps.size(); ++j) {
+      cell[j] = cell_of(kps[j].pt.x, kps[j].pt.y);
+      ++start_[static_cast<size_t>(cell[j]) + 1];
+    }
+    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
+    index_.resize(kps.size());
+    for (size_t j = 0; j < kps.size(); ++j) index_[fill[static_cast<size_t>(cell[j])]++] = static_cast<uint32_t>(j);
+  }
+  /// Calls f(j) for every feature in the cells the window [x -+ r] x [y -+ r] touches.
+  template <class F>
+  void for_each_near(float x, float y, float r, F&& f) const {
+    const int cx0 = static_cast<int>(std::floor((x + 0.5f - r) / cell_px_));
+    const int cx1 = static_cast<int>(std::floor((x + 0.5f + r) / cell_px_));
+    const int cy0 = std::max(0, static_cast<int>(std::floor((y + 0.5f - r) / cell_px_)));
+    const int cy1 = std::min(rows_ - 1, static_cast<int>(std::floor((y + 0.5f + r) / cell_px_)));
+    const int span = std::min(cx1 - cx0 + 1, cols_);  // never visit a column of cells twice
+    for (int cy = cy0; cy <= cy1; ++cy)
+      for (int k = 0; k < span; ++k) {
+        const int cx = ((cx0 + k) % cols_ + cols_) % cols_;
+        const size_t c = static_cast<size_t>(cy * cols_ + cx);
+        for (uint32_t q = start_[c]; q < start_[c + 1]; ++q) f(index_[q]);
+      }
+  }
 
-std::vector<PixelMatch> match_features(const FeatureSet& prev, const FeatureSet& cur, const MatchingConfig& config,
-                                       int width) {
+ private:
+  int cell_of(float x, float y) const {
+    const int cx = std::clamp(static_cast<int>(std::floor((x + 0.5f) / cell_px_)), 0, cols_ - 1);
+    const int cy = std::clamp(static_cast<int>(std::floor((y + 0.5f) / cell_px_)), 0, rows_ - 1);
+    return cy * cols_ + cx;
+  }
+  float cell_px_;
+  int cols_, rows_;
+  std::vector<uint32_t> start_, index_;
+};
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+__attribute__((target_clones("popcnt", "default")))
+#endif
+void scan_windows(const FeatureSet& prev, const FeatureSet& cur, const Gate& gate, const MotionPrediction& prediction,
+                  float radius_px, int width, int height, PairScan& s) {
+  const cv::Mat& a = prev.descriptors;
+  const cv::Mat& b = cur.descriptors;
+  const size_t words = static_cast<size_t>(a.cols) / 8, tail = static_cast<size_t>(a.cols) % 8;
+  reset_scan(s, static_cast<size_t>(a.rows), static_cast<size_t>(b.rows));
+  const FeatureGrid grid(cur.keypoints, width, height, radius_px);
+  for (size_t i = 0; i < prev.keypoints.size(); ++i) {
+    const cv::Point2f q = prediction.predict_or_shift(prev.keypoints[i].pt);
+    const uint8_t* da = a.ptr<uint8_t>(static_cast<int>(i));
+    grid.for_each_near(q.x, q.y, radius_px, [&](uint32_t j) {
+      const cv::Point2f c = cur.keypoints[j].pt;
+      if (std::abs(circular_dx(q.x, c.x, width)) > radius_px || std::abs(c.y - q.y) > radius_px) return;
+      if (!gate.allows(i, j)) return;
+      consider(s, i, j, hamming(da, b.ptr<uint8_t>(static_cast<int>(j)), words, tail));
+    });
+  }
+}
+
+std::vector<PixelMatch> select_matches(const FeatureSet& prev, const FeatureSet& cur, const MatchingConfig& config,
+                                       const PairScan& s) {
   std::vector<PixelMatch> out;
-  if (prev.keypoints.empty() || cur.keypoints.empty()) return out;
-  CV_Assert(prev.descriptors.type() == CV_8UC1 && cur.descriptors.type() == CV_8UC1 &&
-            prev.descriptors.cols == cur.descriptors.cols &&
-            prev.descriptors.rows == static_cast<int>(prev.keypoints.size()) &&
-            cur.descriptors.rows == static_cast<int>(cur.keypoints.size()));
-  const double max_px = config.max_displacement_px;
-  const Gate gate{&prev, &cur, max_px > 0 ? max_px * max_px : 0.0, width};
-  PairScan s;
-  scan_pairs(prev.descriptors, cur.descriptors, gate, s);
-
   const int bits = 8 * prev.descriptors.cols;
   for (size_t i = 0; i < prev.keypoints.size(); ++i) {
     const int j = s.best_cur[i];
@@ -113,6 +177,29 @@ std::vector<PixelMatch> match_features(const FeatureSet& prev, const FeatureSet&
     out.push_back(m);
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<PixelMatch> match_features(const FeatureSet& prev, const FeatureSet& cur, const MatchingConfig& config,
+                                       int width, const MotionPrediction& prediction) {
+  if (prev.keypoints.empty() || cur.keypoints.empty()) return {};
+  CV_Assert(prev.descriptors.type() == CV_8UC1 && cur.descriptors.type() == CV_8UC1 &&
+            prev.descriptors.cols == cur.descriptors.cols &&
+            prev.descriptors.rows == static_cast<int>(prev.keypoints.size()) &&
+            cur.descriptors.rows == static_cast<int>(cur.keypoints.size()));
+  const double max_px = config.max_displacement_px;
+  const Gate gate{&prev, &cur, max_px > 0 ? max_px * max_px : 0.0, width};
+  PairScan s;
+  if (config.search_radius_px > 0 && prediction.available() && width > 0) {
+    int height = 1;
+    for (const cv::KeyPoint& k : cur.keypoints) height = std::max(height, static_cast<int>(std::ceil(k.pt.y + 0.5f)));
+    scan_windows(prev, cur, gate, prediction, static_cast<float>(config.search_radius_px), width, height, s);
+    std::vector<PixelMatch> windowed = select_matches(prev, cur, config, s);
+    if (static_cast<int>(windowed.size()) >= config.min_windowed_matches) return windowed;
+  }
+  scan_pairs(prev.descriptors, cur.descriptors, gate, s);
+  return select_matches(prev, cur, config, s);
 }
 
 }  // namespace lvo::image

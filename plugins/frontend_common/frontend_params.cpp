@@ -27,6 +27,9 @@ void add_descriptor_specs(std::vector<ParamSpec>& s) {
                               "Keep a match only if it is also the best match in the cur -> prev direction."));
   s.push_back(ParamSpec::Double("max_displacement_px", 0.0, 0.0, 100000.0, "px",
                                 "If > 0, only pairs at most this far apart (circularly in columns) are candidates."));
+  s.push_back(ParamSpec::Double("search_radius_px", 32.0, 0.0, 100000.0, "px",
+                                "With the host's motion prediction, compare each feature only with those within this many "
+                                "pixels (per axis) of its predicted position; 0 = always all pairs."));
   s.push_back(ParamSpec::Bool("subpixel", true,
                               "Refine keypoints to sub-pixel corner positions; off = positions on the detector's pyramid grid."));
 }
@@ -81,6 +84,7 @@ DescriptorFrontendConfig descriptor_frontend_config(const lvo::sdk::Params& p) {
   c.matching.ratio = p.get_double("ratio");
   c.matching.cross_check = p.get_bool("cross_check");
   c.matching.max_displacement_px = p.get_double("max_displacement_px");
+  c.matching.search_radius_px = p.get_double("search_radius_px");
   c.subpixel = p.get_bool("subpixel");
   return c;
 }
@@ -93,6 +97,8 @@ std::vector<ParamSpec> klt_param_specs() {
   s.push_back(ParamSpec::Int("win_size_px", 21, 5, 101, "px", "Lucas-Kanade window edge at each pyramid level."));
   s.push_back(ParamSpec::Int("pyramid_levels", 3, 0, 6, "",
                              "Pyramid levels above full resolution; each doubles the motion LK can follow."));
+  s.push_back(ParamSpec::Int("predicted_pyramid_levels", 1, 0, 6, "",
+                             "Pyramid levels when the host predicts the motion (LK starts at the predicted position)."));
   s.push_back(ParamSpec::Int("max_iterations", 30, 1, 1000, "", "Lucas-Kanade iterations per pyramid level."));
   s.push_back(ParamSpec::Double("fb_max_error_px", 0.5, 0.01, 10.0, "px",
                                 "Forward-backward check: tracking cur -> prev must return within this distance."));
@@ -111,6 +117,7 @@ KltConfig klt_config(const lvo::sdk::Params& p) {
   if (c.min_tracks > c.max_tracks) throw lvo::sdk::BadParameter("min_tracks must not exceed max_tracks");
   c.win_size_px = int_param(p, "win_size_px");
   c.pyramid_levels = int_param(p, "pyramid_levels");
+  c.predicted_pyramid_levels = int_param(p, "predicted_pyramid_levels");
   c.max_iterations = int_param(p, "max_iterations");
   c.fb_max_error_px = p.get_double("fb_max_error_px");
   c.min_distance_px = p.get_double("min_distance_px");

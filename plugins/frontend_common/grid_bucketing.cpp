@@ -26,25 +26,38 @@ std::vector<int> bucket_select(const std::vector<cv::Point2f>& points, const std
   const size_t n = points.size();
   if (max_count <= 0 || n == 0) return {};
 
-  std::vector<int> cell(n), rank(n);
-  for (size_t i = 0; i < n; ++i) cell[i] = cell_of(points[i], image_size, cell_px);
-  auto stronger = [&](size_t a, size_t b) {
-    return responses[a] != responses[b] ? responses[a] > responses[b] : a < b;  // deterministic on ties
+  // One sort by strength (ties: lower index first, deterministic). Walking that order, a
+  // point's rank inside its cell (0 = the cell's strongest) is how many of its cell came
+  // before; a stable counting sort by rank then gives the round-robin order: all rank-0
+  // points strongest first, then all rank-1 points, ... (the same order as sorting by
+  // (rank, strength), in O(n log n) with one comparison sort).
+  struct Entry {
+    float response;
+    int index;
   };
-
-  // Rank of every point inside its cell (0 = the cell's strongest).
-  std::vector<size_t> order(n);
-  std::iota(order.begin(), order.end(), size_t{0});
-  std::sort(order.begin(), order.end(),
-            [&](size_t a, size_t b) { return cell[a] != cell[b] ? cell[a] < cell[b] : stronger(a, b); });
-  for (size_t k = 0; k < n; ++k)
-    rank[order[k]] = (k > 0 && cell[order[k]] == cell[order[k - 1]]) ? rank[order[k - 1]] + 1 : 0;
-
-  // Round-robin: all rank-0 points (strongest first), then all rank-1 points, ...
-  std::sort(order.begin(), order.end(),
-            [&](size_t a, size_t b) { return rank[a] != rank[b] ? rank[a] < rank[b] : stronger(a, b); });
-  const size_t kept = std::min(n, static_cast<size_t>(max_count));
-  return std::vector<int>(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(kept));
+  std::vector<Entry> by_strength(n);
+  for (size_t i = 0; i < n; ++i) by_strength[i] = {responses[i], static_cast<int>(i)};
+  std::sort(by_strength.begin(), by_strength.end(), [](const Entry& a, const Entry& b) {
+    return a.response != b.response ? a.response > b.response : a.index < b.index;
+  });
+  const int cols = std::max(1, (image_size.width + cell_px - 1) / cell_px);
+  const int rows = std::max(1, (image_size.height + cell_px - 1) / cell_px);
+  std::vector<int> seen_in_cell(static_cast<size_t>(cols) * static_cast<size_t>(rows), 0);
+  std::vector<int> rank(n);
+  std::vector<int> per_rank;  // points per rank
+  for (size_t k = 0; k < n; ++k) {
+    const int i = by_strength[k].index;
+    const int r = seen_in_cell[static_cast<size_t>(cell_of(points[static_cast<size_t>(i)], image_size, cell_px))]++;
+    rank[k] = r;
+    if (static_cast<size_t>(r) >= per_rank.size()) per_rank.resize(static_cast<size_t>(r) + 1, 0);
+    ++per_rank[static_cast<size_t>(r)];
+  }
+  std::vector<size_t> start(per_rank.size() + 1, 0);
+  for (size_t r = 0; r < per_rank.size(); ++r) start[r + 1] = start[r] + static_cast<size_t>(per_rank[r]);
+  std::vector<int> order(n);
+  for (size_t k = 0; k < n; ++k) order[start[static_cast<size_t>(rank[k])]++] = by_strength[k].index;
+  order.resize(std::min(n, static_cast<size_t>(max_count)));
+  return order;
 }
 
 std::vector<int> bucket_select(const std::vector<cv::KeyPoint>& keypoints, cv::Size image_size, int cell_px,

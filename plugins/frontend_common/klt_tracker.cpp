@@ -1,6 +1,7 @@
 #include "klt_tracker.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -72,38 +73,48 @@ void KltTracker::reset() {
 // hold that motion plus the window itself.
 int KltTracker::band_px() const { return (config_.win_size_px / 2 + 1) * (1 << config_.pyramid_levels) + config_.win_size_px; }
 
-const KltTracker::Pyramid& KltTracker::pyramid_of(const FrameImage& frame, std::optional<Pyramid>& slot) {
+const KltTracker::Pyramid& KltTracker::pyramid_of(const FrameImage& frame, std::optional<Pyramid>& slot, int max_level) {
   if (slot && slot->frame_id == frame.id && slot->padded.width == frame.image.cols &&
-      slot->padded.height == frame.image.rows)
+      slot->padded.height == frame.image.rows && slot->max_level >= max_level)
     return *slot;
+  const auto t0 = std::chrono::steady_clock::now();
   Pyramid p;
   p.frame_id = frame.id;
   p.padded = pad_for_wrap(frame.image, frame.mask, band_px(), 0);
   const cv::Size win(config_.win_size_px, config_.win_size_px);
-  cv::buildOpticalFlowPyramid(p.padded.image, p.levels, win, config_.pyramid_levels);
+  p.max_level = cv::buildOpticalFlowPyramid(p.padded.image, p.levels, win, max_level);
   slot = std::move(p);
+  detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return *slot;
 }
 
-const std::vector<PixelMatch>& KltTracker::match(const FrameImage& prev, const FrameImage& cur) {
+const std::vector<PixelMatch>& KltTracker::match(const FrameImage& prev, const FrameImage& cur,
+                                                 const MotionPrediction& prediction) {
   require_same_size(prev, cur);
   matches_.clear();
+  detect_ms_ = 0;
   if (cur.image.empty()) {
     reset();
     return matches_;
   }
+  const int levels = prediction.available() ? std::min(config_.predicted_pyramid_levels, config_.pyramid_levels)
+                                            : config_.pyramid_levels;
   // The cached pyramid is the last cur; if prev is that frame, it is prev's pyramid now.
   std::optional<Pyramid> prev_slot = std::move(cached_pyramid_);
-  const Pyramid& prev_pyr = pyramid_of(prev, prev_slot);
+  const Pyramid& prev_pyr = pyramid_of(prev, prev_slot, levels);
   const bool continues = tracks_frame_id_ && *tracks_frame_id_ == prev.id && tracks_size_ == prev.image.size();
   if (!continues) start_tracks(prev, prev_pyr.padded);
   num_prev_ = tracks_.size();
 
   std::optional<Pyramid> cur_slot = prev.id == cur.id ? prev_slot : std::nullopt;
-  const Pyramid& cur_pyr = pyramid_of(cur, cur_slot);
-  track_into(cur, prev_pyr, cur_pyr);
+  const Pyramid& cur_pyr = pyramid_of(cur, cur_slot, levels);
+  track_into(cur, prev_pyr, cur_pyr, prediction, levels);
   drop_crowded_tracks(cur.image.cols, cur.image.rows);
-  if (static_cast<int>(tracks_.size()) < config_.min_tracks || tracks_.empty()) top_up(cur, cur_pyr.padded);
+  if (static_cast<int>(tracks_.size()) < config_.min_tracks || tracks_.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    top_up(cur, cur_pyr.padded);
+    detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
 
   tracks_frame_id_ = cur.id;
   tracks_size_ = cur.image.size();
@@ -116,23 +127,36 @@ void KltTracker::start_tracks(const FrameImage& frame, const PaddedFrame& padded
   top_up(frame, padded);
 }
 
-void KltTracker::track_into(const FrameImage& cur, const Pyramid& prev_pyr, const Pyramid& cur_pyr) {
+void KltTracker::track_into(const FrameImage& cur, const Pyramid& prev_pyr, const Pyramid& cur_pyr,
+                            const MotionPrediction& prediction, int max_level) {
   if (tracks_.empty()) return;
-  std::vector<cv::Point2f> p0, p1, back;
-  for (const Track& t : tracks_) p0.push_back(prev_pyr.padded.to_padded(t.pt));
-  std::vector<uint8_t> ok_fwd, ok_bwd;
-  std::vector<float> err;
+  p0_.clear();
+  p1_.clear();
+  for (const Track& t : tracks_) {
+    p0_.push_back(prev_pyr.padded.to_padded(t.pt));
+    // Padded coordinates are not wrapped: a prediction across the seam lands in the band.
+    p1_.push_back(prev_pyr.padded.to_padded(prediction.predict_or_shift(t.pt)));
+  }
+  const int flags = prediction.available() ? cv::OPTFLOW_USE_INITIAL_FLOW : 0;
   const cv::Size win(config_.win_size_px, config_.win_size_px);
   const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, config_.max_iterations, 0.01);
-  cv::calcOpticalFlowPyrLK(prev_pyr.levels, cur_pyr.levels, p0, p1, ok_fwd, err, win, config_.pyramid_levels, stop);
-  cv::calcOpticalFlowPyrLK(cur_pyr.levels, prev_pyr.levels, p1, back, ok_bwd, err, win, config_.pyramid_levels, stop);
+  cv::calcOpticalFlowPyrLK(prev_pyr.levels, cur_pyr.levels, p0_, p1_, ok_fwd_, err_, win, max_level, stop, flags);
+  // Backward from where the forward pass ended, started at the mirror of the prediction (the
+  // same prior, applied the other way), so the check does not start at the answer p0.
+  back_.resize(p1_.size());
+  for (size_t i = 0; i < p1_.size(); ++i) {
+    const cv::Point2f predicted = prev_pyr.padded.to_padded(prediction.predict_or_shift(tracks_[i].pt));
+    back_[i] = p1_[i] - (predicted - p0_[i]);
+  }
+  cv::calcOpticalFlowPyrLK(cur_pyr.levels, prev_pyr.levels, p1_, back_, ok_bwd_, err_, win, max_level, stop, flags);
 
   std::vector<Track> alive;
+  alive.reserve(tracks_.size());
   for (size_t i = 0; i < tracks_.size(); ++i) {
-    if (!ok_fwd[i] || !ok_bwd[i]) continue;
-    const double fb = cv::norm(back[i] - p0[i]);
+    if (!ok_fwd_[i] || !ok_bwd_[i]) continue;
+    const double fb = cv::norm(back_[i] - p0_[i]);
     if (!(fb <= config_.fb_max_error_px)) continue;
-    const cv::Point2f pt = cur_pyr.padded.to_original(p1[i]);
+    const cv::Point2f pt = cur_pyr.padded.to_original(p1_[i]);
     if (!usable_at(cur.mask, pt)) continue;  // left the image vertically, or onto invalid pixels
     alive.push_back({pt, tracks_[i].id, tracks_[i].age + 1});
     matches_.push_back({tracks_[i].pt, pt, static_cast<float>(1.0 - fb / config_.fb_max_error_px)});

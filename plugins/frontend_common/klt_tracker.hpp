@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "frame_input.hpp"
+#include "motion_prediction.hpp"
 #include "pixel_match.hpp"
 #include "wrap_padding.hpp"
 
@@ -21,6 +22,9 @@ struct KltConfig {
   int min_tracks = 500;           ///< re-detect when fewer tracks survive
   int win_size_px = 21;           ///< LK window edge at every pyramid level
   int pyramid_levels = 3;         ///< LK pyramid levels above the full image
+  /// Levels when the host predicts the motion: LK then starts at each track's predicted
+  /// position, so the pyramid only has to cover the prediction's error, not the whole motion.
+  int predicted_pyramid_levels = 1;
   int max_iterations = 30;        ///< LK iterations per level
   double fb_max_error_px = 0.5;   ///< forward-backward round trip must return within this distance
   double min_distance_px = 8.0;   ///< new corners keep this distance from each other and from tracks
@@ -39,26 +43,32 @@ class KltTracker {
  public:
   explicit KltTracker(const KltConfig& config);
 
-  /// Correspondences prev -> cur (tracks alive in both), valid until the next call.
-  const std::vector<PixelMatch>& match(const FrameImage& prev, const FrameImage& cur);
+  /// Correspondences prev -> cur (tracks alive in both), valid until the next call. With a
+  /// prediction, LK starts at the predicted positions with predicted_pyramid_levels.
+  const std::vector<PixelMatch>& match(const FrameImage& prev, const FrameImage& cur,
+                                       const MotionPrediction& prediction = {});
   void reset();
 
   const std::vector<Track>& tracks() const { return tracks_; }  ///< tracks left in the last cur
   size_t num_features_prev() const { return num_prev_; }
   size_t num_features_cur() const { return tracks_.size(); }
   size_t detections_run() const { return detections_run_; }  ///< corner detections since construction/reset
+  /// Milliseconds the last match() spent on per-frame image work: pyramids and new corners.
+  double detect_ms() const { return detect_ms_; }
 
  private:
   struct Pyramid {
     uint64_t frame_id = 0;
     PaddedFrame padded;
     std::vector<cv::Mat> levels;
+    int max_level = -1;  // levels.size() covers 0 .. max_level
   };
 
   int band_px() const;
-  const Pyramid& pyramid_of(const FrameImage& frame, std::optional<Pyramid>& slot);
+  const Pyramid& pyramid_of(const FrameImage& frame, std::optional<Pyramid>& slot, int max_level);
   void start_tracks(const FrameImage& frame, const PaddedFrame& padded);
-  void track_into(const FrameImage& cur, const Pyramid& prev_pyr, const Pyramid& cur_pyr);
+  void track_into(const FrameImage& cur, const Pyramid& prev_pyr, const Pyramid& cur_pyr, const MotionPrediction& prediction,
+                  int max_level);
   void drop_crowded_tracks(int width, int height);
   void top_up(const FrameImage& frame, const PaddedFrame& padded);
 
@@ -70,6 +80,10 @@ class KltTracker {
   std::vector<PixelMatch> matches_;
   uint64_t next_id_ = 0;
   size_t num_prev_ = 0, detections_run_ = 0;
+  double detect_ms_ = 0;
+  std::vector<cv::Point2f> p0_, p1_, back_;  // LK buffers, reused
+  std::vector<uint8_t> ok_fwd_, ok_bwd_;
+  std::vector<float> err_;
 };
 
 }  // namespace lvo::image

@@ -14,7 +14,8 @@ lvo_correspondence_2d to_abi(const PixelMatch& m, int width) {
 }
 
 void CorrespondenceBuffer::publish(const std::vector<PixelMatch>& matches, int width, uint64_t num_prev,
-                                   uint64_t num_cur, lvo_correspondences_2d_out& out) {
+                                   uint64_t num_cur, lvo_correspondences_2d_out& out, double detect_ms,
+                                   double match_ms) {
   data_.clear();
   data_.reserve(matches.size());
   for (const PixelMatch& m : matches) data_.push_back(to_abi(m, width));
@@ -22,6 +23,8 @@ void CorrespondenceBuffer::publish(const std::vector<PixelMatch>& matches, int w
   out.count = data_.size();
   if (LVO_HAS_FIELD(&out, lvo_correspondences_2d_out, num_features_prev)) out.num_features_prev = num_prev;
   if (LVO_HAS_FIELD(&out, lvo_correspondences_2d_out, num_features_cur)) out.num_features_cur = num_cur;
+  if (LVO_HAS_FIELD(&out, lvo_correspondences_2d_out, detect_ms)) out.detect_ms = detect_ms;
+  if (LVO_HAS_FIELD(&out, lvo_correspondences_2d_out, match_ms)) out.match_ms = match_ms;
 }
 
 }  // namespace lvo::image

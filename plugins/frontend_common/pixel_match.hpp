@@ -22,10 +22,10 @@ lvo_correspondence_2d to_abi(const PixelMatch& m, int width);
 /// Owns the ABI array a frontend hands back (valid until the instance's next call).
 class CorrespondenceBuffer {
  public:
-  /// Converts `matches` and points `out` at them; diagnostics are written only if the host's
-  /// struct_size covers them.
+  /// Converts `matches` and points `out` at them; diagnostics (feature counts, the call's
+  /// detect / match milliseconds) are written only if the host's struct_size covers them.
   void publish(const std::vector<PixelMatch>& matches, int width, uint64_t num_prev, uint64_t num_cur,
-               lvo_correspondences_2d_out& out);
+               lvo_correspondences_2d_out& out, double detect_ms = 0.0, double match_ms = 0.0);
 
  private:
   std::vector<lvo_correspondence_2d> data_;

@@ -7,12 +7,27 @@
 
 namespace lvo::image {
 
+namespace {
+
+// fmod(x, w) mapped into [0, w), exactly as `r = fmod(x, w); if (r < 0) r += w;` gives it, but
+// without the libm call for x in [-w, 2w) (nearly every call): there x - w and x + w are the
+// same exact values fmod produces (Sterbenz; fmod is exact).
+inline double wrap_into(double x, double w) {
+  if (x >= 0.0 && x < w) return x;
+  if (x >= w && x < 2.0 * w) return x - w;
+  if (x < 0.0 && x >= -w) return x + w;
+  double r = std::fmod(x, w);
+  if (r < 0) r += w;
+  return r;
+}
+
+}  // namespace
+
 cv::Point2f wrap_point(cv::Point2f p, int width) {
   if (width <= 0) return p;
   const double w = width;
-  double u = std::fmod(static_cast<double>(p.x) + 0.5, w);  // pixel-edge coordinate in [0, W)
-  if (u < 0) u += w;
-  if (u >= w) u = 0.0;  // fmod rounding
+  double u = wrap_into(static_cast<double>(p.x) + 0.5, w);  // pixel-edge coordinate in [0, W)
+  if (u >= w) u = 0.0;  // rounding of x + w just below 0
   return {static_cast<float>(u - 0.5), p.y};
 }
 
@@ -20,8 +35,7 @@ float circular_dx(float ax, float bx, int width) {
   double d = static_cast<double>(bx) - ax;
   if (width <= 0) return static_cast<float>(d);
   const double w = width;
-  d = std::fmod(d + w / 2.0, w);
-  if (d < 0) d += w;
+  d = wrap_into(d + w / 2.0, w);
   return static_cast<float>(d - w / 2.0);
 }
 

@@ -81,7 +81,14 @@ std::string bench_json(const BenchResult& r) {
     << "  \"rss_end_mb\": " << num(r.rss_end_mb, 1) << ",\n"
     << "  \"loadavg_start\": " << num(r.loadavg_start, 2) << ",\n"
     << "  \"loadavg_end\": " << num(r.loadavg_end, 2) << ",\n"
-    << "  \"stages\": {";
+    << "  \"step_errors\": ";
+  if (r.has_step_errors)
+    o << "{\"rotation_deg_median\": " << num(r.step_rotation_error_deg_median, 5) << ", \"rotation_deg_max\": "
+      << num(r.step_rotation_error_deg_max, 5) << ", \"translation_m_median\": " << num(r.step_translation_error_m_median, 5)
+      << ", \"translation_m_max\": " << num(r.step_translation_error_m_max, 5) << "},\n";
+  else
+    o << "null,\n";
+  o << "  \"stages\": {";
   bool first = true;
   for (const char* name : kStageOrder) {
     const Stat& s = stage(r, name);
@@ -113,6 +120,14 @@ std::string bench_text(const BenchResult& r) {
                 r.peak_rss_mb, r.input_mb, r.rss_after_first_pass_mb, r.rss_end_mb,
                 r.loadavg_start, r.loadavg_end);
   o << line;
+  if (r.has_step_errors) {
+    std::snprintf(line, sizeof line,
+                  "  step error vs the exact synthetic yaw: rotation median %.4f deg (max %.4f), translation median "
+                  "%.4f m (max %.4f)\n",
+                  r.step_rotation_error_deg_median, r.step_rotation_error_deg_max, r.step_translation_error_m_median,
+                  r.step_translation_error_m_max);
+    o << line;
+  }
   o << "  (decode: per scan, packets -> destaggered scan with xyz, "
     << (r.mode == "stream" ? "inside the loop" : "before the loop (preloaded)")
     << "; other stages: per step, the runner's diagnostics timing)\n";

@@ -1,6 +1,10 @@
 // The benchmark loop: Odometry (the runner's per-scan logic) over preloaded or streamed scans,
 // 1 or 2 threads, with the per-stage figures taken from each scan's StepResult.times.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+
+#include <Eigen/Geometry>
 
 #include <opencv2/core.hpp>
 #include <spdlog/spdlog.h>
@@ -66,6 +70,12 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
     throw InputError("bench: the synthetic yaw sequence needs preloaded scans (drop --stream)");
   }
 
+  // The synthetic sequence's exact step: p_prev = Rz(2 pi k / W) p_cur, no translation.
+  std::optional<Eigen::Matrix3d> exact_R;
+  if (!o.stream && o.synthetic_yaw_px != 0 && !scans.empty() && scans.size() > 1 && scans[0]->width > 0)
+    exact_R = Eigen::AngleAxisd(2.0 * M_PI * o.synthetic_yaw_px / scans[0]->width, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  std::vector<double> rot_err_deg, trans_err_m;
+
   Odometry odometry(config);
   const double cpu0 = cpu_seconds();
   const auto t0 = Clock::now();
@@ -76,6 +86,11 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
     if (!rec.step.has_step) return;
     ++r.steps;
     samples.add(rec.step.times);
+    if (exact_R) {
+      const Eigen::Matrix3d E = exact_R->transpose() * rec.step.T_prev_cur.topLeftCorner<3, 3>();
+      rot_err_deg.push_back(std::acos(std::clamp((E.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI);
+      trans_err_m.push_back(rec.step.T_prev_cur.topRightCorner<3, 1>().norm());
+    }
   };
   for (int pass = 0; pass < o.repeat; ++pass) {
     odometry.reset();  // each pass is its own sequence: the last -> first step is not a motion
@@ -108,6 +123,14 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
   r.rss_end_mb = rss_mb();
   r.peak_rss_mb = peak_rss_mb();
   r.loadavg_end = loadavg_1min();
+  if (!rot_err_deg.empty()) {
+    r.has_step_errors = true;
+    // stat_of works on any unit; the field names say which.
+    r.step_rotation_error_deg_median = stat_of(rot_err_deg).median_ms;
+    r.step_rotation_error_deg_max = *std::max_element(rot_err_deg.begin(), rot_err_deg.end());
+    r.step_translation_error_m_median = stat_of(trans_err_m).median_ms;
+    r.step_translation_error_m_max = *std::max_element(trans_err_m.begin(), trans_err_m.end());
+  }
   r.stages = {{"decode", stat_of(samples.decode)}, {"project", stat_of(samples.project)},
               {"detect", stat_of(samples.detect)}, {"match", stat_of(samples.match)},
               {"lift", stat_of(samples.lift)},     {"reject", stat_of(samples.reject)},

@@ -50,6 +50,10 @@ struct BenchResult {
   double input_mb = 0;     ///< memory held by preloaded scans (0 when streaming)
   double rss_after_first_pass_mb = 0, rss_end_mb = 0;  ///< flat = no growth with run length
   double loadavg_start = 0, loadavg_end = 0;  ///< 1-minute load: > cores means a busy machine
+  /// Synthetic yaw sequence only: per-step error against the exact motion (median, max).
+  bool has_step_errors = false;
+  double step_rotation_error_deg_median = 0, step_rotation_error_deg_max = 0;
+  double step_translation_error_m_median = 0, step_translation_error_m_max = 0;
 };
 
 /// Runs the benchmark. Throws ConfigError / InputError / PluginError like `lvo run`.
