@@ -1,0 +1,82 @@
+#pragma once
+// The simulated Ouster: for scan k and measurement id m it fires every beam at the column's own
+// time t_m = k / fps + m / (fps W) from the trajectory's pose at t_m (so scans are distorted by
+// the motion exactly as real ones), ray casts each beam from its beam origin along the
+// direction the metadata's XYZ look-up table gives, and turns what it meets into the staggered
+// packet fields of the sensor's profile. The reader destaggers and computes XYZ later.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "lvo/ouster/packet_format.hpp"
+#include "lvo/ouster/raw_frame.hpp"
+#include "lvo/ouster/xyz_lut.hpp"
+#include "lvo/sensor_info.hpp"
+#include "lvo/sim/primitives.hpp"
+#include "lvo/sim/radiometry.hpp"
+#include "lvo/sim/scene.hpp"
+#include "lvo/sim/trajectory.hpp"
+
+namespace lvo::sim {
+
+struct SensorModelOptions {
+  RadiometryParams radiometry;
+  /// false: an ideal sensor (expected photon counts, no range noise, no dark counts); values are
+  /// still quantised to the profile.
+  bool noise = true;
+  /// Per-beam dark counts of the near-IR channel are drawn in [0, this) (the stripes the SDK's
+  /// BeamUniformityCorrector removes).
+  double nir_dark_count_max_photons = 40.0;
+  /// Handheld trajectories: model the operator's body behind/below the sensor.
+  bool operator_body = true;
+  int threads = 2;
+  /// Sensor clock at the first column of the first scan (TIME_FROM_INTERNAL_OSC: since boot).
+  uint64_t start_timestamp_ns = 100'000'000'000ull;
+  double trace_limit_m = 300.0;  ///< rays are cast this far (ambient of far surfaces)
+};
+
+/// Ground truth of one simulated frame, staggered like the RawFrame (row-major H x W).
+struct FrameTruth {
+  std::vector<float> range_m;     ///< noise-free range the sensor would report; 0 = nothing hit
+  std::vector<uint8_t> operator_hit;  ///< 1 = the beam met the operator's body
+};
+
+class SensorModel {
+ public:
+  /// scene and trajectory must outlive the model. Throws InputError when the sensor's profile
+  /// has no packet layout.
+  SensorModel(std::shared_ptr<const SensorInfo> sensor, const Scene& scene, const Trajectory& trajectory,
+              const SensorModelOptions& options, uint64_t seed);
+
+  /// Scan k as the sensor's packets carry it (staggered, quantised to the profile, invalid
+  /// columns outside column_window zeroed). Deterministic in (seed, k), whatever the threads.
+  ouster::RawFrame simulate_frame(uint64_t k, FrameTruth* truth = nullptr) const;
+
+  /// Sensor-clock timestamp of measurement id m of scan k, ns.
+  uint64_t column_timestamp_ns(uint64_t k, int m) const;
+  /// Trajectory time of a sensor-clock timestamp, seconds.
+  double trajectory_time_s(uint64_t timestamp_ns) const;
+  /// The pose of the os_sensor frame at that timestamp.
+  Eigen::Isometry3d T_world_sensor(uint64_t timestamp_ns) const;
+
+  const SensorInfo& sensor() const { return *sensor_; }
+  const ouster::PacketFormat& format() const { return format_; }
+  const SensorModelOptions& options() const { return options_; }
+
+ private:
+  void simulate_columns(uint64_t k, int m_begin, int m_end, ouster::RawFrame& frame, FrameTruth* truth) const;
+
+  std::shared_ptr<const SensorInfo> sensor_;
+  const Scene& scene_;
+  const Trajectory& trajectory_;
+  SensorModelOptions options_;
+  uint64_t seed_;
+  ouster::PacketFormat format_;
+  // Per staggered pixel (i * W + m), in os_sensor: beam origin (metres) and unit direction.
+  std::vector<Eigen::Vector3d> origin_sensor_m_, direction_sensor_;
+  double beam_offset_m_ = 0;                 ///< added to the beam-origin distance in the range (LUT's n)
+  std::vector<double> dark_count_photons_;   ///< per beam
+  std::vector<Primitive> operator_body_;     ///< in the os_sensor frame
+};
+
+}  // namespace lvo::sim

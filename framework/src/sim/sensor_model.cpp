@@ -1,0 +1,177 @@
+#include "lvo/sim/sensor_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <thread>
+
+#include "lvo/ouster/packet_encoder.hpp"
+
+namespace lvo::sim {
+
+namespace {
+
+/// The person carrying the sensor, in the os_sensor frame (x forward, z up): torso and head
+/// behind it, the sensor held a little in front of the face.
+std::vector<Primitive> make_operator_body() {
+  return {make_cylinder({-0.45, 0.0}, 0.22, -1.55, -0.32, 0),
+          make_ellipsoid({-0.42, 0.0, -0.12}, {0.1, 0.09, 0.13}, 0)};
+}
+// Clothes and skin at 865 nm.
+constexpr SurfaceSample kOperatorSurface{0.25};
+
+}  // namespace
+
+SensorModel::SensorModel(std::shared_ptr<const SensorInfo> sensor, const Scene& scene, const Trajectory& trajectory,
+                         const SensorModelOptions& options, uint64_t seed)
+    : sensor_(std::move(sensor)),
+      scene_(scene),
+      trajectory_(trajectory),
+      options_(options),
+      seed_(seed),
+      format_(ouster::make_packet_format(*sensor_)) {
+  const int H = sensor_->pixels_per_column, W = sensor_->columns_per_frame;
+  // The reader's own look-up table: p = r * d + o with r the reported range. The beam leaves
+  // its origin o + n * d (n = the beam-origin offset the SDK subtracts), so a hit at distance s
+  // from there is reported as r = s + n and read back exactly at the hit point.
+  const ouster::XyzLut lut = ouster::make_xyz_lut(*sensor_);
+  const auto& b = sensor_->beam_to_lidar_transform;
+  const double n_mm = b[11] == 0.0 ? b[3] : std::hypot(b[3], b[11]);
+  beam_offset_m_ = n_mm * 0.001;
+  const auto n = static_cast<std::size_t>(H) * static_cast<std::size_t>(W);
+  origin_sensor_m_.resize(n);
+  direction_sensor_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3d d(lut.direction[3 * k], lut.direction[3 * k + 1], lut.direction[3 * k + 2]);
+    const Eigen::Vector3d o(lut.offset_m[3 * k], lut.offset_m[3 * k + 1], lut.offset_m[3 * k + 2]);
+    direction_sensor_[k] = d;
+    origin_sensor_m_[k] = o + beam_offset_m_ * d;
+  }
+  dark_count_photons_.resize(static_cast<std::size_t>(H));
+  for (int i = 0; i < H; ++i)
+    dark_count_photons_[i] = options_.nir_dark_count_max_photons * unit_from_hash(hash_keys({seed_, 0xDA4C, uint64_t(i)}));
+  if (trajectory_.handheld && options_.operator_body) operator_body_ = make_operator_body();
+}
+
+uint64_t SensorModel::column_timestamp_ns(uint64_t k, int m) const {
+  const double column_ns = 1e9 / (sensor_->frame_rate_hz * sensor_->columns_per_frame);
+  const double index = static_cast<double>(k) * sensor_->columns_per_frame + m;
+  return options_.start_timestamp_ns + static_cast<uint64_t>(std::llround(index * column_ns));
+}
+
+double SensorModel::trajectory_time_s(uint64_t timestamp_ns) const {
+  return static_cast<double>(static_cast<int64_t>(timestamp_ns - options_.start_timestamp_ns)) * 1e-9;
+}
+
+Eigen::Isometry3d SensorModel::T_world_sensor(uint64_t timestamp_ns) const {
+  return trajectory_.T_world_sensor(trajectory_time_s(timestamp_ns));
+}
+
+void SensorModel::simulate_columns(uint64_t k, int m_begin, int m_end, ouster::RawFrame& f, FrameTruth* truth) const {
+  const int H = sensor_->pixels_per_column, W = sensor_->columns_per_frame;
+  RayScratch scratch = scene_.make_scratch();
+  const RadiometryParams& rp = options_.radiometry;
+  const uint64_t valid_status = ouster::valid_column_status(format_);
+  for (int m = m_begin; m < m_end; ++m) {
+    const auto um = static_cast<std::size_t>(m);
+    f.timestamp_ns[um] = column_timestamp_ns(k, m);
+    f.measurement_id[um] = static_cast<uint16_t>(m);
+    f.received[um] = 1;
+    if (format_.encoder_count.present()) f.encoder_count[um] = static_cast<uint64_t>(m) * 90112u / static_cast<uint64_t>(W);
+    if (!sensor_->in_column_window(m)) continue;  // the sensor sends these with status 0, zeros
+    f.status[um] = valid_status;
+    const Eigen::Isometry3d T_ws = T_world_sensor(f.timestamp_ns[um]);
+    for (int i = 0; i < H; ++i) {
+      const std::size_t px = static_cast<std::size_t>(i) * static_cast<std::size_t>(W) + um;
+      const uint64_t key = hash_keys({seed_, k, um, static_cast<uint64_t>(i)});
+      KeyedRng rng(key ^ 0x9E37);
+      KeyedRng* noise = options_.noise ? &rng : nullptr;
+      const double dark = options_.noise ? dark_count_photons_[i] : 0.0;
+      const Ray ray{T_ws * origin_sensor_m_[px], T_ws.linear() * direction_sensor_[px], key};
+
+      // The operator's body is rigid with the sensor: intersect it in the sensor frame.
+      double t_limit = options_.trace_limit_m;
+      SurfaceHit body_hit;
+      bool on_body = false;
+      for (const Primitive& part : operator_body_) {
+        const Ray local{origin_sensor_m_[px], direction_sensor_[px], key};
+        if (intersect(part, local, 0.0, t_limit, body_hit)) {
+          t_limit = body_hit.t;
+          on_body = true;
+        }
+      }
+      SurfaceHit hit;
+      const bool on_scene = scene_.intersect(ray, 1e-4, t_limit, hit, scratch);
+      PixelMeasurement pm;
+      float true_range = 0.0f;
+      if (on_scene || on_body) {
+        SurfacePoint point;
+        SurfaceSample surface = kOperatorSurface;
+        if (on_scene) {
+          surface = scene_.shade(ray, hit);
+          point.position = ray.origin + hit.t * ray.dir;
+          point.normal = hit.normal;
+        } else {
+          hit = body_hit;
+          point.position = ray.origin + hit.t * ray.dir;
+          point.normal = T_ws.linear() * body_hit.normal;
+        }
+        const double range_m = hit.t + beam_offset_m_;
+        const double cos_incidence = std::abs(point.normal.dot(ray.dir));
+        const double ambient = ambient_photons(scene_, point, surface, key, scratch);
+        pm = measure_surface(range_m, cos_incidence, surface, ambient, dark, rp, noise);
+        true_range = static_cast<float>(range_m);
+      } else {
+        pm = measure_no_surface(sky_photons(scene_.illumination, ray.dir), dark, rp, noise);
+      }
+      f.range_mm[px] = pm.range_mm;
+      if (!f.signal.empty()) f.signal[px] = pm.signal;
+      if (!f.reflectivity.empty()) f.reflectivity[px] = pm.reflectivity;
+      if (!f.near_ir.empty()) f.near_ir[px] = pm.near_ir;
+      if (truth) {
+        truth->range_m[px] = true_range;
+        truth->operator_hit[px] = on_body && !on_scene ? 1 : 0;
+      }
+    }
+  }
+}
+
+ouster::RawFrame SensorModel::simulate_frame(uint64_t k, FrameTruth* truth) const {
+  const int H = sensor_->pixels_per_column, W = sensor_->columns_per_frame;
+  ouster::RawFrame frame;
+  const ouster::BitField& frame_field = format_.header_kind == ouster::PacketHeaderKind::None ? format_.column_frame_id
+                                                                                       : format_.packet_frame_id;
+  const uint64_t frame_mask = frame_field.width_bits >= 32 ? 0xFFFFFFFFull : (1ull << frame_field.width_bits) - 1;
+  frame.reset(H, W, sensor_->udp_profile, static_cast<uint32_t>(k & frame_mask));
+  if (truth) {
+    truth->range_m.assign(frame.range_mm.size(), 0.0f);
+    truth->operator_hit.assign(frame.range_mm.size(), 0);
+  }
+  // Columns are independent: split them over the threads (randomness is keyed per pixel).
+  const int threads = std::clamp(options_.threads, 1, 16);
+  std::vector<std::thread> workers;
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  const int chunk = (W + threads - 1) / threads;
+  for (int t = 1; t < threads; ++t) {
+    const int m0 = std::min(W, t * chunk), m1 = std::min(W, (t + 1) * chunk);
+    workers.emplace_back([&, t, m0, m1] {
+      try {
+        simulate_columns(k, m0, m1, frame, truth);
+      } catch (...) {
+        errors[static_cast<std::size_t>(t)] = std::current_exception();  // rethrown on the caller's thread
+      }
+    });
+  }
+  try {
+    simulate_columns(k, 0, std::min(W, chunk), frame, truth);
+  } catch (...) {
+    errors[0] = std::current_exception();
+  }
+  for (std::thread& w : workers) w.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  ouster::quantize_to_format(frame, format_);
+  return frame;
+}
+
+}  // namespace lvo::sim
