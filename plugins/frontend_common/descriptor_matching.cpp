@@ -141,14 +141,16 @@ class FeatureGrid {
 __attribute__((target_clones("popcnt", "default")))
 #endif
 void scan_windows(const FeatureSet& prev, const FeatureSet& cur, const Gate& gate, const MotionPrediction& prediction,
-                  float radius_px, int width, int height, PairScan& s) {
+                  float radius_px, int width, int height, PairScan& s, std::vector<cv::Point2f>& predicted) {
   const cv::Mat& a = prev.descriptors;
   const cv::Mat& b = cur.descriptors;
   const size_t words = static_cast<size_t>(a.cols) / 8, tail = static_cast<size_t>(a.cols) % 8;
   reset_scan(s, static_cast<size_t>(a.rows), static_cast<size_t>(b.rows));
   const FeatureGrid grid(cur.keypoints, width, height, radius_px);
+  predicted.resize(prev.keypoints.size());
   for (size_t i = 0; i < prev.keypoints.size(); ++i) {
     const cv::Point2f q = prediction.predict_or_shift(prev.keypoints[i].pt);
+    predicted[i] = q;
     const uint8_t* da = a.ptr<uint8_t>(static_cast<int>(i));
     grid.for_each_near(q.x, q.y, radius_px, [&](uint32_t j) {
       const cv::Point2f c = cur.keypoints[j].pt;
@@ -160,7 +162,7 @@ void scan_windows(const FeatureSet& prev, const FeatureSet& cur, const Gate& gat
 }
 
 std::vector<PixelMatch> select_matches(const FeatureSet& prev, const FeatureSet& cur, const MatchingConfig& config,
-                                       const PairScan& s) {
+                                       const PairScan& s, std::vector<size_t>* prev_index = nullptr) {
   std::vector<PixelMatch> out;
   const int bits = 8 * prev.descriptors.cols;
   for (size_t i = 0; i < prev.keypoints.size(); ++i) {
@@ -175,8 +177,24 @@ std::vector<PixelMatch> select_matches(const FeatureSet& prev, const FeatureSet&
     m.cur = cur.keypoints[static_cast<size_t>(j)].pt;
     m.score = second > 0 ? static_cast<float>(std::max(0.0, 1.0 - best / second)) : 0.0f;
     out.push_back(m);
+    if (prev_index) prev_index->push_back(i);
   }
   return out;
+}
+
+// Whether windowed matches confirm the prediction: true matches land close to their
+// predicted positions, while matches found because a wrong prediction put the windows on
+// unrelated features scatter over the windows (median offset about half the radius).
+bool prediction_confirmed(const std::vector<PixelMatch>& matches, const std::vector<size_t>& prev_index,
+                          const std::vector<cv::Point2f>& predicted, float radius_px, int width, int min_matches) {
+  if (static_cast<int>(matches.size()) < std::max(1, min_matches)) return false;
+  std::vector<float> offset(matches.size());
+  for (size_t k = 0; k < matches.size(); ++k) {
+    const cv::Point2f q = predicted[prev_index[k]];
+    offset[k] = std::max(std::abs(circular_dx(q.x, matches[k].cur.x, width)), std::abs(matches[k].cur.y - q.y));
+  }
+  std::nth_element(offset.begin(), offset.begin() + static_cast<std::ptrdiff_t>(offset.size() / 2), offset.end());
+  return offset[offset.size() / 2] <= radius_px / 4.0f;
 }
 
 }  // namespace
@@ -194,9 +212,13 @@ std::vector<PixelMatch> match_features(const FeatureSet& prev, const FeatureSet&
   if (config.search_radius_px > 0 && prediction.available() && width > 0) {
     int height = 1;
     for (const cv::KeyPoint& k : cur.keypoints) height = std::max(height, static_cast<int>(std::ceil(k.pt.y + 0.5f)));
-    scan_windows(prev, cur, gate, prediction, static_cast<float>(config.search_radius_px), width, height, s);
-    std::vector<PixelMatch> windowed = select_matches(prev, cur, config, s);
-    if (static_cast<int>(windowed.size()) >= config.min_windowed_matches) return windowed;
+    const float radius_px = static_cast<float>(config.search_radius_px);
+    std::vector<cv::Point2f> predicted;
+    std::vector<size_t> prev_index;
+    scan_windows(prev, cur, gate, prediction, radius_px, width, height, s, predicted);
+    std::vector<PixelMatch> windowed = select_matches(prev, cur, config, s, &prev_index);
+    if (prediction_confirmed(windowed, prev_index, predicted, radius_px, width, config.min_windowed_matches))
+      return windowed;
   }
   scan_pairs(prev.descriptors, cur.descriptors, gate, s);
   return select_matches(prev, cur, config, s);

@@ -24,8 +24,10 @@ struct MatchingConfig {
   /// features within this many pixels (per axis, circular in x) of its predicted position,
   /// found through a grid of cur features instead of a scan of all of them.
   double search_radius_px = 0.0;
-  /// A windowed search that keeps fewer matches than this is redone over all pairs (the
-  /// prediction was off, e.g. after a failed step).
+  /// A windowed search is redone over all pairs (the prediction was off, e.g. after a failed
+  /// step) when it keeps fewer matches than this, or when their median offset from the
+  /// predicted positions exceeds a quarter of the radius (matches on a wrong prediction
+  /// scatter over the windows; true ones sit at the prediction's error).
   int min_windowed_matches = 30;
 };
 
