@@ -77,11 +77,11 @@ Record BagReader::require_file_record(uint64_t pos, std::vector<uint8_t>& buffer
 
 void BagReader::read_header() {
   uint8_t magic[16] = {};
-  in_.read(reinterpret_cast<char*>(magic), static_cast<std::streamsize>(kMagic.size()));
+  in_.read(reinterpret_cast<char*>(magic), sizeof magic);
   const auto got = static_cast<std::size_t>(in_.gcount());
   if (!has_bag_magic(magic, got)) {
-    if (got >= 10 && std::memcmp(magic, "#ROSRECORD", 10) == 0)
-      throw InputError(path_ + ": byte 0: bag format version " + std::string(reinterpret_cast<char*>(magic) + 11, 3) +
+    if (got >= 15 && std::memcmp(magic, "#ROSRECORD V", 12) == 0)
+      throw InputError(path_ + ": byte 0: bag format version " + std::string(reinterpret_cast<char*>(magic) + 12, 3) +
                        " is not supported (expected '#ROSBAG V2.0')");
     throw InputError(path_ + ": byte 0: not a ROS1 bag (expected the line '#ROSBAG V2.0')");
   }

@@ -29,9 +29,11 @@ bool compression_from_string(std::string_view name, Compression& out) {
 namespace {
 
 void decompress_bz2(std::span<const uint8_t> in, std::vector<uint8_t>& out, const std::string& where) {
-  // The buffer-to-buffer call reads through a non-const pointer but does not modify the input.
+  // The buffer-to-buffer call reads through a non-const pointer but does not modify the input;
+  // it refuses a null destination, which an empty vector may have.
+  char empty_dst = 0;
   auto dst_len = static_cast<unsigned int>(out.size());
-  const int rc = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &dst_len,
+  const int rc = BZ2_bzBuffToBuffDecompress(out.empty() ? &empty_dst : reinterpret_cast<char*>(out.data()), &dst_len,
                                             const_cast<char*>(reinterpret_cast<const char*>(in.data())),
                                             static_cast<unsigned int>(in.size()), 0, 0);
   if (rc == BZ_OUTBUFF_FULL)

@@ -122,7 +122,9 @@ std::vector<int> estimate_shifts(const rosbag::PointCloud2& cloud, const OusterC
   for (int u = 0; u < H; ++u)
     if (known[u]) all.push_back(offsets[u]);
   if (all.empty()) return shifts;
-  const double centre = std::round(median(all));
+  // Firing times give the shifts themselves; azimuths only up to a global column offset, which is
+  // chosen so the shifts centre on 0 (the convention of recent firmware).
+  const double centre = layout.staggered ? std::round(median(all)) : 0.0;
   for (int u = 0; u < H; ++u) shifts[u] = known[u] ? static_cast<int>(std::lround(offsets[u] - centre)) : 0;
   return shifts;
 }

@@ -41,8 +41,8 @@ bool detect_column_major(const rosbag::PointCloud2& cloud, const OusterCloudFiel
 bool detect_staggered(const rosbag::PointCloud2& cloud, const OusterCloudFields& f, bool column_major, std::string& why);
 
 /// Per-row shifts from the data: for a staggered cloud from azimuths, for a destaggered one from
-/// the per-point `t` (firing time) field; zeros when neither is possible. Centred on 0 (the
-/// convention of recent firmware; shifts are only defined up to a global column offset).
+/// the per-point `t` (firing time) field (exact); zeros when neither is possible. Azimuth-based
+/// shifts are only defined up to a global column offset and are centred on 0.
 std::vector<int> estimate_shifts(const rosbag::PointCloud2& cloud, const OusterCloudFields& f, const CloudLayout& layout);
 
 /// A SensorInfo for clouds without metadata: H, W, the given shifts, beam altitude/azimuth angles
