@@ -60,3 +60,8 @@ if(LVO_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# libFuzzer targets for the bag and pcap parsers (ctest label "fuzz"; only when a clang is found).
+if(LVO_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()
