@@ -55,8 +55,8 @@ void build_lk_pyramid(const cv::Mat& image, std::vector<cv::Mat>& pyramid) {
 }  // namespace
 
 DescriptorFrontend::DescriptorFrontend(cv::Ptr<cv::Feature2D> detector, int band_px,
-                                       const DescriptorFrontendConfig& config)
-    : detector_(std::move(detector)), band_px_(band_px), config_(config) {
+                                       const DescriptorFrontendConfig& config, DetectFn detect)
+    : detector_(std::move(detector)), detect_(std::move(detect)), band_px_(band_px), config_(config) {
   if (!detector_) throw std::invalid_argument("descriptor frontend: no detector");
   if (config_.max_features < 1 || config_.bucket_cell_px < 1 || config_.mask_erosion_px < 0 ||
       config_.detect_oversample < 1)
@@ -122,7 +122,10 @@ DescriptorFrontend::DescribedFrame DescriptorFrontend::describe(const FrameImage
 
   // 1. Detect on the padded image, centres restricted to usable pixels of the original area.
   std::vector<cv::KeyPoint> detected;
-  detector_->detect(padded.image, detected, padded.pick_mask);
+  if (detect_)
+    detect_(padded.image, padded.pick_mask, detected);
+  else
+    detector_->detect(padded.image, detected, padded.pick_mask);
   // 2. Spread: round-robin over grid cells (in original coordinates). Detectors that refine
   //    positions (BRISK) may have moved a point off the pixel the mask allowed.
   for (cv::KeyPoint& k : detected) k.pt = padded.to_original(k.pt);

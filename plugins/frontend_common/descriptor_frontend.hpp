@@ -3,6 +3,7 @@
 // match. Per-frame features are cached under frame_id, so in a sequence (f1,f2), (f2,f3), ...
 // each frame is detected once: the previous call's cur is this call's prev.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -26,8 +27,13 @@ struct DescriptorFrontendConfig {
 
 class DescriptorFrontend {
  public:
-  /// `band_px`: wrap/mirror band the detector needs (see feature_detectors.hpp).
-  DescriptorFrontend(cv::Ptr<cv::Feature2D> detector, int band_px, const DescriptorFrontendConfig& config);
+  /// Keypoint detection on (padded image, pick mask), replacing detector->detect (same result, faster).
+  using DetectFn = std::function<void(const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints)>;
+
+  /// `band_px`: wrap/mirror band the detector needs (see feature_detectors.hpp). `detect`, if
+  /// given, finds the keypoints; `detector` still describes them.
+  DescriptorFrontend(cv::Ptr<cv::Feature2D> detector, int band_px, const DescriptorFrontendConfig& config,
+                     DetectFn detect = {});
 
   /// Correspondences prev -> cur, valid until the next call. With a prediction (and
   /// matching.search_radius_px > 0) each prev feature is compared with the cur features near
@@ -59,6 +65,7 @@ class DescriptorFrontend {
   void described(const FrameImage& frame, DescribedFrame& out);  // from the cache when frame.id is the last cur
 
   cv::Ptr<cv::Feature2D> detector_;
+  DetectFn detect_;
   int band_px_;
   DescriptorFrontendConfig config_;
   std::optional<DescribedFrame> cached_;

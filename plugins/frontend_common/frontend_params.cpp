@@ -1,6 +1,9 @@
 #include "frontend_params.hpp"
 
+#include <memory>
 #include <stdexcept>
+
+#include "orb_detection.hpp"
 
 namespace lvo::image {
 
@@ -140,8 +143,14 @@ DescriptorFrontend make_orb_frontend(const lvo::sdk::Params& params) {
   const OrbConfig orb = orb_config(params);
   const DescriptorFrontendConfig frontend = descriptor_frontend_config(params);
   return rejecting_as_bad_parameter([&] {
-    return DescriptorFrontend(make_orb(orb, frontend.max_features * frontend.detect_oversample), orb_band_px(orb),
-                              frontend);
+    const int detections = frontend.max_features * frontend.detect_oversample;
+    // cv::ORB still describes; detection is OrbDetector's (same keypoints, FAST only where
+    // the mask allows keypoints). One detector per frontend: its buffers are reused.
+    auto detector = std::make_shared<OrbDetector>(orb, detections);
+    return DescriptorFrontend(make_orb(orb, detections), orb_band_px(orb), frontend,
+                              [detector](const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints) {
+                                detector->detect(image, mask, keypoints);
+                              });
   });
 }
 

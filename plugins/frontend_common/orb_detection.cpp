@@ -1,0 +1,147 @@
+#include "orb_detection.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace lvo::image {
+
+namespace {
+
+constexpr float kHarrisK = 0.04f;   // cv::ORB's HARRIS_K
+constexpr int kHarrisBlock = 7;     // cv::ORB scores corners on 7 x 7 blocks
+constexpr int kFastSupport = 4;     // FAST's circle radius 3 + 1 for the neighbours' scores in the non-maximum test
+
+// cv::ORB's Harris measure: Sobel-like integer derivatives over a block, scaled to [0, 1] grey.
+float harris_response(const cv::Mat& img, cv::Point2f pt) {
+  const int r = kHarrisBlock / 2;
+  const int step = static_cast<int>(img.step1());
+  float scale = (1 << 2) * kHarrisBlock * 255.0f;
+  scale = 1.0f / scale;
+  const float scale_sq_sq = scale * scale * scale * scale;
+  const uchar* ptr0 = img.ptr<uchar>(cvRound(pt.y) - r) + (cvRound(pt.x) - r);
+  int a = 0, b = 0, c = 0;
+  for (int i = 0; i < kHarrisBlock; ++i)
+    for (int j = 0; j < kHarrisBlock; ++j) {
+      const uchar* p = ptr0 + i * step + j;
+      const int ix = (p[1] - p[-1]) * 2 + (p[-step + 1] - p[-step - 1]) + (p[step + 1] - p[step - 1]);
+      const int iy = (p[step] - p[-step]) * 2 + (p[step - 1] - p[-step - 1]) + (p[step + 1] - p[-step + 1]);
+      a += ix * ix;
+      b += iy * iy;
+      c += ix * iy;
+    }
+  return (static_cast<float>(a) * b - static_cast<float>(c) * c -
+          kHarrisK * (static_cast<float>(a) + b) * (static_cast<float>(a) + b)) * scale_sq_sq;
+}
+
+// Intensity-centroid orientation over the circular patch (cv::ORB's IC_Angle), degrees.
+float ic_angle(const cv::Mat& img, cv::Point2f pt, int half_k, const std::vector<int>& umax) {
+  int m_01 = 0, m_10 = 0;
+  const uchar* center = img.ptr<uchar>(cvRound(pt.y)) + cvRound(pt.x);
+  for (int u = -half_k; u <= half_k; ++u) m_10 += u * center[u];
+  const int step = static_cast<int>(img.step1());
+  for (int v = 1; v <= half_k; ++v) {
+    int v_sum = 0;
+    const int d = umax[static_cast<size_t>(v)];
+    for (int u = -d; u <= d; ++u) {
+      const int val_plus = center[u + v * step], val_minus = center[u - v * step];
+      v_sum += val_plus - val_minus;
+      m_10 += u * (val_plus + val_minus);
+    }
+    m_01 += v * v_sum;
+  }
+  return cv::fastAtan2(static_cast<float>(m_01), static_cast<float>(m_10));
+}
+
+}  // namespace
+
+OrbDetector::OrbDetector(const OrbConfig& config, int max_detections)
+    : config_(config), max_detections_(std::max(1, max_detections)) {
+  // The end of each row of the circular patch, made symmetric (as cv::ORB builds it).
+  const int half = config_.patch_size_px / 2;
+  umax_.assign(static_cast<size_t>(half) + 2, 0);
+  const int vmax = cvFloor(half * std::sqrt(2.f) / 2 + 1);
+  const int vmin = cvCeil(half * std::sqrt(2.f) / 2);
+  for (int v = 0; v <= vmax; ++v) umax_[static_cast<size_t>(v)] = cvRound(std::sqrt(static_cast<double>(half) * half - v * v));
+  for (int v = half, v0 = 0; v >= vmin; --v) {
+    while (umax_[static_cast<size_t>(v0)] == umax_[static_cast<size_t>(v0) + 1]) ++v0;
+    umax_[static_cast<size_t>(v)] = v0;
+    ++v0;
+  }
+}
+
+void OrbDetector::detect(const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints) {
+  CV_Assert(image.type() == CV_8UC1 && (mask.empty() || (mask.type() == CV_8UC1 && mask.size() == image.size())));
+  keypoints.clear();
+  if (image.empty()) return;
+  const int nlevels = config_.n_levels, edge = config_.patch_size_px, half_patch = config_.patch_size_px / 2;
+  const double scale_factor = static_cast<float>(config_.scale_factor);  // cv::ORB stores it as float
+
+  // Features per level: a geometric share of max_detections (cv::ORB's split).
+  std::vector<int> per_level(static_cast<size_t>(nlevels));
+  const float factor = static_cast<float>(1.0 / scale_factor);
+  float desired = max_detections_ * (1 - factor) / (1 - static_cast<float>(std::pow(static_cast<double>(factor), static_cast<double>(nlevels))));
+  int sum = 0;
+  for (int l = 0; l < nlevels - 1; ++l) {
+    per_level[static_cast<size_t>(l)] = cvRound(desired);
+    sum += per_level[static_cast<size_t>(l)];
+    desired *= factor;
+  }
+  per_level[static_cast<size_t>(nlevels) - 1] = std::max(max_detections_ - sum, 0);
+
+  // Pyramids: each level resized from the one above (level 1 from the image), masks too and
+  // then cut to pixels whose whole footprint was usable.
+  levels_.resize(static_cast<size_t>(nlevels));
+  masks_.resize(static_cast<size_t>(nlevels));
+  levels_[0] = image;
+  masks_[0] = mask;
+  std::vector<float> scales(static_cast<size_t>(nlevels));
+  for (int l = 0; l < nlevels; ++l) {
+    scales[static_cast<size_t>(l)] = static_cast<float>(std::pow(scale_factor, static_cast<double>(l)));
+    if (l == 0) continue;
+    const float inv = 1.0f / scales[static_cast<size_t>(l)];
+    const cv::Size sz(cvRound(image.cols * inv), cvRound(image.rows * inv));
+    cv::resize(levels_[static_cast<size_t>(l) - 1], levels_[static_cast<size_t>(l)], sz, 0, 0, cv::INTER_LINEAR_EXACT);
+    if (mask.empty()) {
+      masks_[static_cast<size_t>(l)].release();  // no stale mask from an earlier call
+    } else {
+      cv::resize(masks_[static_cast<size_t>(l) - 1], masks_[static_cast<size_t>(l)], sz, 0, 0, cv::INTER_LINEAR_EXACT);
+      cv::threshold(masks_[static_cast<size_t>(l)], masks_[static_cast<size_t>(l)], 254, 0, cv::THRESH_TOZERO);
+    }
+  }
+
+  for (int l = 0; l < nlevels; ++l) {
+    const cv::Mat& img = levels_[static_cast<size_t>(l)];
+    const cv::Mat& m = masks_[static_cast<size_t>(l)];
+    // FAST where keypoints can survive the mask, plus its support (see the header).
+    cv::Rect roi(0, 0, img.cols, img.rows);
+    if (!m.empty()) {
+      const cv::Rect box = cv::boundingRect(m);
+      if (box.area() == 0) continue;
+      roi = cv::Rect(box.x - kFastSupport, box.y - kFastSupport, box.width + 2 * kFastSupport, box.height + 2 * kFastSupport) &
+            cv::Rect(0, 0, img.cols, img.rows);
+    }
+    level_keypoints_.clear();
+    cv::FAST(img(roi), level_keypoints_, config_.fast_threshold, true);
+    for (cv::KeyPoint& k : level_keypoints_) k.pt += cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+    cv::KeyPointsFilter::runByPixelsMask(level_keypoints_, m);
+    cv::KeyPointsFilter::runByImageBorder(level_keypoints_, img.size(), edge);
+    const int wanted = per_level[static_cast<size_t>(l)];
+    cv::KeyPointsFilter::retainBest(level_keypoints_, 2 * wanted);
+    for (cv::KeyPoint& k : level_keypoints_) {
+      k.octave = l;
+      k.size = static_cast<float>(config_.patch_size_px) * scales[static_cast<size_t>(l)];
+      k.response = harris_response(img, k.pt);
+    }
+    cv::KeyPointsFilter::retainBest(level_keypoints_, wanted);
+    for (cv::KeyPoint& k : level_keypoints_) {
+      k.angle = ic_angle(img, k.pt, half_patch, umax_);
+      k.pt *= scales[static_cast<size_t>(l)];
+    }
+    keypoints.insert(keypoints.end(), level_keypoints_.begin(), level_keypoints_.end());
+  }
+}
+
+}  // namespace lvo::image

@@ -1,0 +1,33 @@
+#pragma once
+// ORB keypoint detection (cv::ORB::detect of OpenCV 4, HARRIS_SCORE, firstLevel 0) with the
+// same result, but with FAST run only where the mask allows keypoints. The frontends detect on
+// a wrap-padded image whose bands (a third of its pixels) are there only as support for the
+// patches; cv::ORB runs FAST over all of it and drops the band corners afterwards. Here FAST
+// runs on the mask's bounding box plus the 4 pixels its score and non-maximum suppression
+// need, so the corners inside are exactly cv::ORB's, in the same order, and the rest of the
+// pipeline (border filter, retainBest, Harris, orientation) is cv::ORB's own steps.
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "feature_detectors.hpp"
+
+namespace lvo::image {
+
+class OrbDetector {
+ public:
+  /// The parameters make_orb gives cv::ORB (edgeThreshold = patchSize, as there).
+  OrbDetector(const OrbConfig& config, int max_detections);
+  /// Keypoints of `image` (CV_8U) with centres where `mask` (CV_8U, same size, may be empty) is
+  /// non-zero: identical to make_orb(config, max_detections)->detect(image, keypoints, mask).
+  void detect(const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints);
+
+ private:
+  OrbConfig config_;
+  int max_detections_;
+  std::vector<int> umax_;                    // half-widths of the circular orientation patch
+  std::vector<cv::Mat> levels_, masks_;      // reused pyramid buffers
+  std::vector<cv::KeyPoint> level_keypoints_;
+};
+
+}  // namespace lvo::image
