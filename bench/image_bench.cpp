@@ -2,6 +2,8 @@
 // per-scan work in a sequence (new frame each call; alternating the scan and its yawed copy).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include <opencv2/core.hpp>
 
 #include "bench_data.hpp"
@@ -102,5 +104,33 @@ void BM_HammingMatch(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(match_features(a, b, config.matching, frames(*d).a.image.cols).size());
 }
 BENCHMARK(BM_HammingMatch)->Unit(benchmark::kMillisecond);
+
+// Windowed matching with the exact yaw as the prediction (what a sequence step does).
+void BM_WindowedMatch(benchmark::State& state) {
+  LVO_BENCH_REQUIRE_DATA(state, d);
+  const OrbConfig orb;
+  const DescriptorFrontendConfig config;
+  DescriptorFrontend frontend(make_orb(orb, config.max_features * config.detect_oversample), orb_band_px(orb), config);
+  const FeatureSet a = frontend.detect_and_describe(frames(*d).a), b = frontend.detect_and_describe(frames(*d).b);
+  lvo_motion_hint hint{};
+  hint.struct_size = sizeof(hint);
+  hint.has_prediction = 1;
+  const double yaw = 2.0 * M_PI * microbench::kYawPx / d->scan.width;
+  const double T[16] = {std::cos(yaw), -std::sin(yaw), 0, 0, std::sin(yaw), std::cos(yaw), 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  std::copy(T, T + 16, hint.T_prev_cur);
+  const lvo_scan_view view = make_scan_view(d->scan);
+  lvo_frame_view prev{};
+  prev.struct_size = sizeof(prev);
+  prev.image.width = d->scan.width;
+  prev.image.height = d->scan.height;
+  prev.scan = &view;
+  const MotionPrediction prediction(prev, &hint);
+  MatchingConfig matching = config.matching;
+  matching.search_radius_px = 32;
+  size_t n = 0;
+  for (auto _ : state) n = match_features(a, b, matching, d->scan.width, prediction).size();
+  state.counters["matches"] = static_cast<double>(n);
+}
+BENCHMARK(BM_WindowedMatch)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -17,7 +17,9 @@ namespace {
 constexpr int kRefineWindowPx = 11;      // LK window for the refinement, level-0 pixels
 constexpr double kMaxRefineStepPx = 2.0;  // more than the coarsest level's quantisation: not the same patch
 
-constexpr int kRefineLevels = 1;          // pyramid levels above full resolution for the refinement
+// The refinement accepts steps of at most kMaxRefineStepPx, well inside one LK window at full
+// resolution: a coarser level would only add work (and was measured not to help accuracy).
+constexpr int kRefineLevels = 0;
 
 // Detectors report keypoints on their pyramid level's grid: at level l positions are quantised
 // to scale^l pixels, so a match's displacement can be off by more than a pixel. One Lucas-Kanade

@@ -91,8 +91,8 @@ void scan_pairs(const cv::Mat& a, const cv::Mat& b, const Gate& gate, PairScan& 
   }
 }
 
-// Cur features binned in square cells of the search radius: the window around any point
-// overlaps at most 3 x 3 cells (columns wrap).
+// Cur features binned in square cells of half the search radius: the window around a point
+// overlaps at most 5 x 5 cells (columns wrap), i.e. little more than the window itself.
 class FeatureGrid {
  public:
   FeatureGrid(const std::vector<cv::KeyPoint>& kps, int width, int height, float cell_px)
@@ -118,9 +118,9 @@ class FeatureGrid {
     const int cy0 = std::max(0, static_cast<int>(std::floor((y + 0.5f - r) / cell_px_)));
     const int cy1 = std::min(rows_ - 1, static_cast<int>(std::floor((y + 0.5f + r) / cell_px_)));
     const int span = std::min(cx1 - cx0 + 1, cols_);  // never visit a column of cells twice
+    const int cx_first = ((cx0 % cols_) + cols_) % cols_;       // one modulo per query, not per cell
     for (int cy = cy0; cy <= cy1; ++cy)
-      for (int k = 0; k < span; ++k) {
-        const int cx = ((cx0 + k) % cols_ + cols_) % cols_;
+      for (int k = 0, cx = cx_first; k < span; ++k, cx = (cx + 1 == cols_) ? 0 : cx + 1) {
         const size_t c = static_cast<size_t>(cy * cols_ + cx);
         for (uint32_t q = start_[c]; q < start_[c + 1]; ++q) f(index_[q]);
       }
@@ -146,15 +146,21 @@ void scan_windows(const FeatureSet& prev, const FeatureSet& cur, const Gate& gat
   const cv::Mat& b = cur.descriptors;
   const size_t words = static_cast<size_t>(a.cols) / 8, tail = static_cast<size_t>(a.cols) % 8;
   reset_scan(s, static_cast<size_t>(a.rows), static_cast<size_t>(b.rows));
-  const FeatureGrid grid(cur.keypoints, width, height, radius_px);
+  const FeatureGrid grid(cur.keypoints, width, height, std::max(1.0f, radius_px / 2));
+  const float half_width = 0.5f * static_cast<float>(width), w = static_cast<float>(width);
   predicted.resize(prev.keypoints.size());
   for (size_t i = 0; i < prev.keypoints.size(); ++i) {
-    const cv::Point2f q = prediction.predict_or_shift(prev.keypoints[i].pt);
+    const cv::Point2f q = wrap_point(prediction.predict_or_shift(prev.keypoints[i].pt), width);  // x in [-0.5, W-0.5)
     predicted[i] = q;
     const uint8_t* da = a.ptr<uint8_t>(static_cast<int>(i));
     grid.for_each_near(q.x, q.y, radius_px, [&](uint32_t j) {
       const cv::Point2f c = cur.keypoints[j].pt;
-      if (std::abs(circular_dx(q.x, c.x, width)) > radius_px || std::abs(c.y - q.y) > radius_px) return;
+      if (std::abs(c.y - q.y) > radius_px) return;
+      // Circular column offset (both x are wrapped into the image).
+      float dx = c.x - q.x;
+      if (dx > half_width) dx -= w;
+      if (dx < -half_width) dx += w;
+      if (std::abs(dx) > radius_px) return;
       if (!gate.allows(i, j)) return;
       consider(s, i, j, hamming(da, b.ptr<uint8_t>(static_cast<int>(j)), words, tail));
     });
