@@ -55,6 +55,52 @@ float ic_angle(const cv::Mat& img, cv::Point2f pt, int half_k, const std::vector
   return cv::fastAtan2(static_cast<float>(m_01), static_cast<float>(m_10));
 }
 
+// Keypoints are independent: with more than one OpenCV thread (lvo bench --threads 2) the
+// work is split over them; the result does not depend on the split.
+template <class F>
+void for_each_keypoint(std::vector<cv::KeyPoint>& keypoints, F&& f) {
+  const int n = static_cast<int>(keypoints.size());
+  if (cv::getNumThreads() <= 1 || n < 256) {
+    for (cv::KeyPoint& k : keypoints) f(k);
+    return;
+  }
+  cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) f(keypoints[static_cast<size_t>(i)]);
+  }, 2);
+}
+
+// FAST over `roi`, in row order. With several OpenCV threads it runs on two horizontal bands
+// that overlap by FAST's support; each band keeps the corners of its own rows, so the
+// concatenation is exactly the one-call result (FAST reports corners row by row).
+void fast_in_bands(const cv::Mat& img, const cv::Rect& roi, int threshold, std::vector<cv::KeyPoint>& out) {
+  out.clear();
+  auto run = [&](int y_begin, int y_end, std::vector<cv::KeyPoint>& kps) {  // keep corners with y in [y_begin, y_end)
+    const int top = std::max(roi.y, y_begin - kFastSupport), bottom = std::min(roi.y + roi.height, y_end + kFastSupport);
+    kps.clear();
+    if (bottom - top < 2 * 3 + 1) return;
+    cv::FAST(img(cv::Rect(roi.x, top, roi.width, bottom - top)), kps, threshold, true);
+    std::vector<cv::KeyPoint> kept;
+    kept.reserve(kps.size());
+    for (cv::KeyPoint& k : kps) {
+      k.pt += cv::Point2f(static_cast<float>(roi.x), static_cast<float>(top));
+      if (k.pt.y >= static_cast<float>(y_begin) && k.pt.y < static_cast<float>(y_end)) kept.push_back(k);
+    }
+    kps.swap(kept);
+  };
+  if (cv::getNumThreads() <= 1 || roi.height < 64) {
+    run(roi.y, roi.y + roi.height, out);
+    return;
+  }
+  const int middle = roi.y + roi.height / 2;
+  std::vector<cv::KeyPoint> bands[2];
+  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
+    for (int b = r.start; b < r.end; ++b)
+      run(b == 0 ? roi.y : middle, b == 0 ? middle : roi.y + roi.height, bands[b]);
+  }, 2);
+  out = std::move(bands[0]);
+  out.insert(out.end(), bands[1].begin(), bands[1].end());
+}
+
 }  // namespace
 
 OrbDetector::OrbDetector(const OrbConfig& config, int max_detections)
@@ -123,23 +169,23 @@ void OrbDetector::detect(const cv::Mat& image, const cv::Mat& mask, std::vector<
       roi = cv::Rect(box.x - kFastSupport, box.y - kFastSupport, box.width + 2 * kFastSupport, box.height + 2 * kFastSupport) &
             cv::Rect(0, 0, img.cols, img.rows);
     }
-    level_keypoints_.clear();
-    cv::FAST(img(roi), level_keypoints_, config_.fast_threshold, true);
-    for (cv::KeyPoint& k : level_keypoints_) k.pt += cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+    fast_in_bands(img, roi, config_.fast_threshold, level_keypoints_);
     cv::KeyPointsFilter::runByPixelsMask(level_keypoints_, m);
     cv::KeyPointsFilter::runByImageBorder(level_keypoints_, img.size(), edge);
     const int wanted = per_level[static_cast<size_t>(l)];
     cv::KeyPointsFilter::retainBest(level_keypoints_, 2 * wanted);
-    for (cv::KeyPoint& k : level_keypoints_) {
+    const float size = static_cast<float>(config_.patch_size_px) * scales[static_cast<size_t>(l)];
+    for_each_keypoint(level_keypoints_, [&](cv::KeyPoint& k) {
       k.octave = l;
-      k.size = static_cast<float>(config_.patch_size_px) * scales[static_cast<size_t>(l)];
+      k.size = size;
       k.response = harris_response(img, k.pt);
-    }
+    });
     cv::KeyPointsFilter::retainBest(level_keypoints_, wanted);
-    for (cv::KeyPoint& k : level_keypoints_) {
+    const float scale = scales[static_cast<size_t>(l)];
+    for_each_keypoint(level_keypoints_, [&](cv::KeyPoint& k) {
       k.angle = ic_angle(img, k.pt, half_patch, umax_);
-      k.pt *= scales[static_cast<size_t>(l)];
-    }
+      k.pt *= scale;
+    });
     keypoints.insert(keypoints.end(), level_keypoints_.begin(), level_keypoints_.end());
   }
 }

@@ -149,7 +149,7 @@ TEST(RunBench, PreloadedAndStreamedOnTheRealRecording) {
     EXPECT_GT(r.stages.at("decode").median_ms, 0.0);
     EXPECT_GT(r.scans_per_s, 0.0);
     EXPECT_GT(r.peak_rss_mb, 0.0);
-    EXPECT_EQ(r.opencv_threads, 1);
+    EXPECT_EQ(r.opencv_threads, o.threads);
   }
 }
 

@@ -47,6 +47,12 @@ TEST_P(OrbDetection, FindsExactlyTheKeypointsOfCvOrbOnAPaddedMaskedFrame) {
   expect_same(got, want);
   detector.detect(padded.image, padded.pick_mask, got);  // buffers reused: same again
   expect_same(got, want);
+  // With two OpenCV threads (FAST in two row bands, keypoints split): the same.
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(2);
+  detector.detect(padded.image, padded.pick_mask, got);
+  cv::setNumThreads(threads);
+  expect_same(got, want);
   // Without a mask too (FAST over the whole image).
   make_orb(c.orb, c.detections)->detect(padded.image, want);
   detector.detect(padded.image, cv::Mat(), got);

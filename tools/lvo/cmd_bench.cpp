@@ -22,11 +22,12 @@ const std::vector<OptionSpec>& bench_options() {
       {"meta", 'm', true, "metadata JSON (default: <input stem>.json next to the input)", "JSON"},
       {"output", 'o', true, "also write the results as JSON to this file", "JSON"},
       {"repeat", 0, true, "passes over the input, pipeline reset between passes (default 1)", "N"},
-      {"threads", 0, true, "1 (default) or 2: decode/project of scan k+1 overlaps the rest of scan k", "T"},
+      {"threads", 0, true, "1 (default) or 2: decode/project of scan k+1 overlaps the rest of scan k, and OpenCV's pool has 2 threads", "T"},
       {"max-scans", 0, true, "use at most N scans of the input per pass (default: all)", "N"},
       {"stream", 0, false, "decode from the input in every pass like `lvo run` (default: scans preloaded)", ""},
       {"synthetic-yaw", 0, true, "single-scan input: make a sequence rotating it K columns per scan", "K"},
       {"synthetic-scans", 0, true, "length of that sequence (default 50)", "N"},
+      {"gt", 0, true, "reference poses (KITTI, one per scan, e.g. lvo sim's gt.kitti): report step errors", "KITTI"},
       {"max-missing-columns", 0, true, "drop frames missing more than this fraction of columns (default 0.1)", "F"},
       {"help", 'h', false, "this help", ""},
   };
@@ -40,7 +41,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
     std::printf("usage: lvo bench -c CONFIG -i INPUT [--repeat N] [--threads T] [-o bench.json]\n\n"
                 "Runs the pipeline on the input and prints per-stage median / p95 / mean ms per scan (decode,\n"
                 "project, detect, match, lift, reject, solve, total), scans/s, CPU time and peak RSS. OpenCV's\n"
-                "thread pool is set to 1 thread (cv::setNumThreads(1)), so --threads 1 is one core.\n\n%s",
+                "thread pool is set to --threads (cv::setNumThreads), so --threads 1 is one core.\n\n%s",
                 format_options(bench_options()).c_str());
     return 0;
   }
@@ -56,6 +57,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
   o.stream = args.has("stream");
   o.synthetic_yaw_px = static_cast<int>(args.get_int("synthetic-yaw", 0));
   o.synthetic_scans = static_cast<int>(args.get_int("synthetic-scans", 50));
+  o.gt_kitti_path = args.get("gt").value_or("");
   if (o.repeat < 1) throw UsageError{"--repeat must be >= 1"};
   if (o.threads != 1 && o.threads != 2) throw UsageError{"--threads must be 1 or 2"};
   if (o.synthetic_scans < 2) throw UsageError{"--synthetic-scans must be >= 2"};

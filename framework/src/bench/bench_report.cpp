@@ -79,6 +79,10 @@ std::string bench_json(const BenchResult& r) {
     << "  \"input_mb\": " << num(r.input_mb, 1) << ",\n"
     << "  \"rss_after_first_pass_mb\": " << num(r.rss_after_first_pass_mb, 1) << ",\n"
     << "  \"rss_end_mb\": " << num(r.rss_end_mb, 1) << ",\n"
+    << "  \"rss_by_pass_mb\": [";
+  for (size_t i = 0; i < r.rss_by_pass_mb.size(); ++i)
+    o << (i ? ", " : "") << "[" << r.rss_by_pass_mb[i].first << ", " << num(r.rss_by_pass_mb[i].second, 1) << "]";
+  o << "],\n"
     << "  \"loadavg_start\": " << num(r.loadavg_start, 2) << ",\n"
     << "  \"loadavg_end\": " << num(r.loadavg_end, 2) << ",\n"
     << "  \"step_errors\": ";
@@ -120,9 +124,17 @@ std::string bench_text(const BenchResult& r) {
                 r.peak_rss_mb, r.input_mb, r.rss_after_first_pass_mb, r.rss_end_mb,
                 r.loadavg_start, r.loadavg_end);
   o << line;
+  if (r.rss_by_pass_mb.size() > 1) {
+    o << "  RSS after pass";
+    for (const auto& [pass, mb] : r.rss_by_pass_mb) {
+      std::snprintf(line, sizeof line, " %d: %.1f MB;", pass, mb);
+      o << line;
+    }
+    o << "\n";
+  }
   if (r.has_step_errors) {
     std::snprintf(line, sizeof line,
-                  "  step error vs the exact synthetic yaw: rotation median %.4f deg (max %.4f), translation median "
+                  "  step error vs the reference: rotation median %.4f deg (max %.4f), translation median "
                   "%.4f m (max %.4f)\n",
                   r.step_rotation_error_deg_median, r.step_rotation_error_deg_max, r.step_translation_error_m_median,
                   r.step_translation_error_m_max);

@@ -2,6 +2,8 @@
 // 1 or 2 threads, with the per-stage figures taken from each scan's StepResult.times.
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -19,6 +21,24 @@ namespace lvo::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+std::vector<Eigen::Matrix4d> read_kitti_poses(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read the reference poses");
+  std::vector<Eigen::Matrix4d> poses;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) ss >> T(r, c);
+    if (!ss) throw InputError(path + ": expected 12 numbers per line (KITTI poses)");
+    poses.push_back(T);
+  }
+  return poses;
+}
+
+double angle_deg(const Eigen::Matrix3d& R) { return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI; }
 
 struct Samples {
   std::vector<double> decode, project, detect, match, lift, reject, solve, total;
@@ -39,9 +59,10 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
   if (o.threads < 1 || o.threads > 2) throw InputError("bench: --threads must be 1 or 2");
   if (o.repeat < 1) throw InputError("bench: --repeat must be >= 1");
   // Single-thread figures must be single thread: OpenCV's pool (shared by the plugins, which
-  // load the same libopencv_core) runs its parallel loops inline. With 2 threads the only
-  // parallelism is the pipelining, so 1 vs 2 threads compares like with like.
-  cv::setNumThreads(1);
+  // load the same libopencv_core) runs its parallel loops inline with 1 thread. With 2, the
+  // stages use the pool too (LK over points, the ORB detector's bands): the thread budget is
+  // the pipelined runner's second thread plus OpenCV's. Results do not depend on it.
+  cv::setNumThreads(o.threads);
 
   BenchResult r;
   r.config = config.file;
@@ -75,6 +96,7 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
   if (!o.stream && o.synthetic_yaw_px != 0 && !scans.empty() && scans.size() > 1 && scans[0]->width > 0)
     exact_R = Eigen::AngleAxisd(2.0 * M_PI * o.synthetic_yaw_px / scans[0]->width, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   std::vector<double> rot_err_deg, trans_err_m;
+  const std::vector<Eigen::Matrix4d> gt = o.gt_kitti_path.empty() ? std::vector<Eigen::Matrix4d>{} : read_kitti_poses(o.gt_kitti_path);
 
   Odometry odometry(config);
   const double cpu0 = cpu_seconds();
@@ -87,9 +109,13 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
     ++r.steps;
     samples.add(rec.step.times);
     if (exact_R) {
-      const Eigen::Matrix3d E = exact_R->transpose() * rec.step.T_prev_cur.topLeftCorner<3, 3>();
-      rot_err_deg.push_back(std::acos(std::clamp((E.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI);
+      rot_err_deg.push_back(angle_deg(exact_R->transpose() * rec.step.T_prev_cur.topLeftCorner<3, 3>()));
       trans_err_m.push_back(rec.step.T_prev_cur.topRightCorner<3, 1>().norm());
+    } else if (rec.scan_index >= 1 && rec.scan_index < gt.size()) {
+      const Eigen::Matrix4d step_gt = gt[rec.scan_index - 1].inverse() * gt[rec.scan_index];
+      const Eigen::Matrix4d E = step_gt.inverse() * rec.step.T_prev_cur;
+      rot_err_deg.push_back(angle_deg(E.topLeftCorner<3, 3>()));
+      trans_err_m.push_back(E.topRightCorner<3, 1>().norm());
     }
   };
   for (int pass = 0; pass < o.repeat; ++pass) {
@@ -115,6 +141,9 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
       }, consume);
     }
     if (pass == 0) r.rss_after_first_pass_mb = rss_mb();
+    const int done = pass + 1;
+    if (done == 1 || done == std::max(1, o.repeat / 10) || done == std::max(1, o.repeat / 2) || done == o.repeat)
+      if (r.rss_by_pass_mb.empty() || r.rss_by_pass_mb.back().first != done) r.rss_by_pass_mb.emplace_back(done, rss_mb());
   }
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   r.cpu_s = cpu_seconds() - cpu0;

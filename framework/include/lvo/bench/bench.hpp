@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lvo/graph/pipeline_config.hpp"
@@ -27,6 +28,9 @@ struct BenchOptions {
   /// it synthetic_yaw_px columns per step (an exact yaw; see make_yaw_sequence).
   int synthetic_yaw_px = 0;
   int synthetic_scans = 50;
+  /// Optional reference poses (KITTI: 12 numbers per line, one line per scan of the input, the
+  /// os_sensor pose as `lvo run` writes it, e.g. `lvo sim`'s gt.kitti): step errors are reported.
+  std::string gt_kitti_path;
 };
 
 /// Median, 95th percentile (nearest rank) and mean of one per-scan figure, milliseconds.
@@ -49,8 +53,9 @@ struct BenchResult {
   double peak_rss_mb = 0;  ///< VmHWM of the process
   double input_mb = 0;     ///< memory held by preloaded scans (0 when streaming)
   double rss_after_first_pass_mb = 0, rss_end_mb = 0;  ///< flat = no growth with run length
+  std::vector<std::pair<int, double>> rss_by_pass_mb;   ///< (pass, RSS after it) at 1, 10 %, 50 %, 100 % of the passes
   double loadavg_start = 0, loadavg_end = 0;  ///< 1-minute load: > cores means a busy machine
-  /// Synthetic yaw sequence only: per-step error against the exact motion (median, max).
+  /// Synthetic yaw sequence or --gt: per-step error against the exact motion (median, max).
   bool has_step_errors = false;
   double step_rotation_error_deg_median = 0, step_rotation_error_deg_max = 0;
   double step_translation_error_m_median = 0, step_translation_error_m_max = 0;
