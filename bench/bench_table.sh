@@ -40,7 +40,8 @@ print("| %s | %s | %.2f / %.2f | %.0f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f 
 PY
 }
 
-first=1
+rows=()
+machine=""
 for entry in "${inputs[@]}"; do
   label=${entry%%|*}
   read -r -a args <<< "${entry#*|}"
@@ -49,15 +50,15 @@ for entry in "${inputs[@]}"; do
     out=$work/$name.json
     if ! log=$("$lvo" bench -c "$cfg" "${args[@]}" -o "$out" --log-level error 2>&1); then
       if grep -q "has none" <<< "$log"; then why="n/a: the recording lacks this channel"; else why="failed"; fi
-      echo "| $name | $label | $why | | | | | | | | | | |"
+      rows+=("| $name | $label | $why | | | | | | | | | |")
       continue
     fi
-    if [ $first = 1 ]; then
-      python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print('Machine: %s; load average %.2f at the start; %s.\n' % (j['machine'], j['loadavg_start'], sys.argv[2]))" "$out" "$(date -u +%Y-%m-%d)"
-      echo "| config | input | total ms median / p95 | scans/s | decode ms | project | detect | match | lift+reject+solve | CPU ms/scan | peak RSS MB | step error deg / m (median) |"
-      echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-      first=0
-    fi
-    row "$out" "$label" "$name"
+    [ -n "$machine" ] || machine=$(python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print('%s; load average %.2f at the start' % (j['machine'], j['loadavg_start']))" "$out")
+    rows+=("$(row "$out" "$label" "$name")")
   done
 done
+echo "Machine: $machine; $(date -u +%Y-%m-%d). Release build, one thread (OpenCV pool 1), scans preloaded."
+echo
+echo "| config | input | total ms median / p95 | scans/s | decode ms | project | detect | match | lift+reject+solve | CPU ms/scan | peak RSS MB | step error deg / m (median) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+printf '%s\n' "${rows[@]}"

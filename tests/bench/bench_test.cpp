@@ -109,7 +109,7 @@ TEST_P(Threads, TwoThreadsGiveExactlyTheSingleThreadResults) {
   const lvo::bench::PreloadedInput in =
       lvo::bench::preload((data / "pcaps/OS-1-128_v2.3.0_1024x10_lb_n3.pcap").string(), options, 0);
   ASSERT_EQ(in.scans.size(), 3u);
-  EXPECT_EQ(in.decode_ms.size(), 3u);
+  EXPECT_GE(in.decode_ms.size(), 30u) << "a short recording is decoded again for enough decode samples";
   lvo::host::PluginRegistry registry;
   const lvo::PipelineConfig cfg = lvo::parse_pipeline_config(pipeline_yaml(GetParam()), "test.yaml", registry);
   const auto one = run_threads(cfg, in.scans, 1, 2), two = run_threads(cfg, in.scans, 2, 2);
@@ -145,7 +145,8 @@ TEST(RunBench, PreloadedAndStreamedOnTheRealRecording) {
     EXPECT_EQ(r.steps, 4u);
     EXPECT_EQ(r.fallbacks, 0u);
     EXPECT_EQ(r.stages.at("total").count, 4u);
-    EXPECT_EQ(r.stages.at("decode").count, stream ? 6u : 3u);
+    if (stream) EXPECT_EQ(r.stages.at("decode").count, 6u);
+    else EXPECT_GE(r.stages.at("decode").count, 30u);
     EXPECT_GT(r.stages.at("decode").median_ms, 0.0);
     EXPECT_GT(r.scans_per_s, 0.0);
     EXPECT_GT(r.peak_rss_mb, 0.0);

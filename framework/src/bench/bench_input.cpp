@@ -22,6 +22,7 @@ namespace lvo::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr size_t kMinDecodeSamples = 30;
 double ms_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
 bool is_pcap(const std::string& path) {
@@ -35,7 +36,8 @@ bool is_pcap(const std::string& path) {
 // cost: packets -> frame (ScanBatcher) -> destaggered scan with xyz (make_lidar_scan). A
 // frame completes on the first packet of the next one, so the packet time accumulated until
 // then is the frame's.
-PreloadedInput preload_pcap(const std::string& path, const SourceOptions& source, uint64_t max_scans) {
+PreloadedInput preload_pcap(const std::string& path, const SourceOptions& source, uint64_t max_scans,
+                            bool keep_scans = true) {
   const std::string meta = source.metadata_path.empty() ? default_metadata_path(path) : source.metadata_path;
   if (!fs::exists(meta)) throw InputError(path + ": metadata JSON not found: tried " + meta + " (name it with -m)");
   auto sensor = std::make_shared<const SensorInfo>(ouster::parse_metadata_file(meta));
@@ -47,14 +49,16 @@ PreloadedInput preload_pcap(const std::string& path, const SourceOptions& source
                  std::to_string(sensor->columns_per_frame) + "x" + std::to_string(sensor->pixels_per_column) + ")";
   std::vector<ouster::RawFrame> ready;
   double packets_ms = 0;
+  uint64_t decoded = 0;
   auto emit = [&](const ouster::RawFrame& raw) {
     const auto t0 = Clock::now();
-    LidarScan scan = ouster::make_lidar_scan(raw, sensor, lut, out.scans.size());
+    LidarScan scan = ouster::make_lidar_scan(raw, sensor, lut, decoded);
     out.decode_ms.push_back(packets_ms + ms_between(t0, Clock::now()));
     packets_ms = 0;
-    out.scans.push_back(std::make_shared<const LidarScan>(std::move(scan)));
+    if (keep_scans) out.scans.push_back(std::make_shared<const LidarScan>(std::move(scan)));
+    ++decoded;
   };
-  auto full = [&] { return max_scans != 0 && out.scans.size() >= max_scans; };
+  auto full = [&] { return max_scans != 0 && decoded >= max_scans; };
   while (!full()) {
     auto datagram = pcap.next_udp();
     if (!datagram) break;
@@ -92,9 +96,15 @@ PreloadedInput preload_source(const std::string& path, const SourceOptions& sour
 PreloadedInput preload(const std::string& input_path, const SourceOptions& source, uint64_t max_scans) {
   std::error_code ec;
   if (!fs::exists(input_path, ec)) throw InputError(input_path + ": no such file; expected a recording (" + supported_input_formats() + ")");
-  PreloadedInput in = is_pcap(input_path) ? preload_pcap(input_path, source, max_scans)
-                                          : preload_source(input_path, source, max_scans);
+  const bool pcap = is_pcap(input_path);
+  PreloadedInput in = pcap ? preload_pcap(input_path, source, max_scans) : preload_source(input_path, source, max_scans);
   if (in.scans.empty()) throw InputError(input_path + ": no complete scan in the input");
+  // A short recording gives too few decode samples, and the first decode of a process is cold
+  // (fresh pages, cold caches): decode it again, untimed reading aside, until there are enough.
+  while (pcap && in.decode_ms.size() < kMinDecodeSamples) {
+    const PreloadedInput again = preload_pcap(input_path, source, max_scans, false);
+    in.decode_ms.insert(in.decode_ms.end(), again.decode_ms.begin(), again.decode_ms.end());
+  }
   return in;
 }
 

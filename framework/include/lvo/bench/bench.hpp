@@ -69,8 +69,9 @@ std::string bench_json(const BenchResult& r);
 /// The human-readable table `lvo bench` prints.
 std::string bench_text(const BenchResult& r);
 
-/// Scans of a pcap decoded up front; decode_ms[i] is scan i's packet decode + destagger + XYZ
-/// time (reading the file is not in it).
+/// Scans of a pcap decoded up front; decode_ms has one packet decode + destagger + XYZ time per
+/// decoded scan (reading the file is not in it). Recordings with fewer than 30 scans are
+/// decoded again (scans not kept) until there are 30 samples.
 struct PreloadedInput {
   std::vector<std::shared_ptr<const LidarScan>> scans;
   std::vector<double> decode_ms;
