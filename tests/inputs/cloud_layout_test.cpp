@@ -140,6 +140,18 @@ TEST_F(CloudLayouts, ColumnMajorFirmware1xOrderIsDetected) {
   EXPECT_TRUE(d.layout()->column_major);
 }
 
+TEST_F(CloudLayouts, FlatFullScanOfTheFirstDriverIsReadColumnMajor) {
+  // ouster_example 2018: height 1, every point of the scan appended column by column.
+  Layout l = original();
+  l.order = Order::ColumnMajor;
+  rosbag::PointCloud2 c = cloud_of(scans_[2], l);
+  c.width *= c.height;
+  c.height = 1;
+  c.row_step = c.width * c.point_step;
+  test::expect_same_scan(scans_[2], decode(c, sensor_, sources::StaggerMode::Auto));
+  EXPECT_THROW(decode(c, nullptr, sources::StaggerMode::Auto), InputError) << "needs the metadata's H x W";
+}
+
 TEST_F(CloudLayouts, ForcingTheWrongStaggeringChangesTheImage) {
   const auto c = sources::make_ouster_cloud(scans_[0]);
   const LidarScan wrong = decode(c, sensor_, sources::StaggerMode::Staggered);
@@ -220,9 +232,10 @@ TEST_F(CloudLayouts, WithoutMetadataShiftsAndBeamAnglesAreMeasured) {
 
 TEST_F(CloudLayouts, UnorganizedOrSizeChangingCloudsAreClearErrors) {
   rosbag::PointCloud2 flat = sources::make_ouster_cloud(scans_[0]);
-  flat.width *= flat.height;
+  flat.width = flat.width * flat.height - 1;  // not a whole scan
   flat.height = 1;
   flat.row_step = flat.width * flat.point_step;
+  flat.data.resize(flat.row_step);
   sources::CloudScanDecoder d(sensor_, sources::StaggerMode::Auto, "test");
   EXPECT_THROW(d.decode(flat, 0), InputError);
   sources::CloudScanDecoder d2(sensor_, sources::StaggerMode::Auto, "test");

@@ -116,3 +116,22 @@ TEST(RealBag, PacketsWithoutMetadataAreAClearError) {
   o.metadata_path = json.string();
   EXPECT_EQ(test::read_all_scans(out.string(), o).size(), 1u);
 }
+
+TEST(RealBag, TopicOptionChoosesOrNamesTheTopics) {
+  LVO_REQUIRE_OUSTER_DATA(data);
+  const auto bag = (data / "bags" / "512x10_raw.bag").string();
+  const std::string config = (test::source_dir() / "configs" / "default.yaml").string();
+  test::TempDir dir;
+  const auto missing = test::run_lvo({"run", "-c", config, "-i", bag, "--topic", "/nope", "-o", (dir.path() / "a").string()});
+  EXPECT_EQ(missing.exit_code, 3);
+  EXPECT_NE(missing.err.find("/os_node0/lidar_packets (ouster_ros/PacketMsg)"), std::string::npos) << missing.err;
+  const auto wrong_type = test::run_lvo({"run", "-c", config, "-i", bag, "--topic", "os_node0/metadata", "-o", (dir.path() / "b").string()});
+  EXPECT_EQ(wrong_type.exit_code, 3);
+  EXPECT_NE(wrong_type.err.find("has type std_msgs/String"), std::string::npos) << wrong_type.err;
+  const auto forced = test::run_lvo({"run", "-c", config, "-i", bag, "--format", "bag", "--topic", "/os_node0/lidar_packets", "-o",
+                                     (dir.path() / "c").string(), "--no-progress"});
+  EXPECT_EQ(forced.exit_code, 0) << forced.err;
+  EXPECT_EQ(test::data_lines((dir.path() / "c" / "trajectory.tum").string()).size(), 1u);
+  const auto bad_format = test::run_lvo({"run", "-c", config, "-i", bag, "--format", "mp4", "-o", (dir.path() / "d").string()});
+  EXPECT_EQ(bad_format.exit_code, 2) << bad_format.err;
+}

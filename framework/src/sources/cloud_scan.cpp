@@ -60,16 +60,26 @@ void CloudScanDecoder::init_layout(const rosbag::PointCloud2& cloud) {
   const OusterCloudFields f(cloud);
   if (!f.x.present || !f.y.present || !f.z.present)
     throw InputError(name_ + ": PointCloud2 without x, y, z fields (it has: " + field_list(cloud) + ")");
-  if (cloud.height < 2)
+  // The first ouster_example driver (2018) published height 1 with every point of the scan,
+  // appended column by column: organized by the metadata's H x W.
+  const bool flat_full_scan = cloud.height == 1 && sensor_ &&
+                              static_cast<uint64_t>(cloud.width) ==
+                                  static_cast<uint64_t>(sensor_->pixels_per_column) * sensor_->columns_per_frame;
+  if (cloud.height < 2 && !flat_full_scan)
     throw InputError(name_ + ": PointCloud2 is unorganized (height " + std::to_string(cloud.height) + ", width " +
                      std::to_string(cloud.width) +
-                     "); lidarvo needs the driver's organized H x W cloud (ouster-ros 'organized' = true)");
+                     "); lidarvo needs the driver's organized H x W cloud (ouster-ros 'organized' = true), or a "
+                     "full-scan cloud of H*W points with the metadata JSON (-m)");
   CloudLayout l;
-  l.height = static_cast<int>(cloud.height);
-  l.width = static_cast<int>(cloud.width);
-  l.column_major = detect_column_major(cloud, f);
+  l.height = flat_full_scan ? sensor_->pixels_per_column : static_cast<int>(cloud.height);
+  l.width = flat_full_scan ? sensor_->columns_per_frame : static_cast<int>(cloud.width);
+  l.column_major = flat_full_scan || detect_column_major(cloud, f);
+  cloud_height_ = cloud.height;
+  cloud_width_ = cloud.width;
   std::string why = "forced by --staggered";
-  if (stagger_ == StaggerMode::Auto)
+  if (flat_full_scan && stagger_ == StaggerMode::Auto)
+    l.staggered = (why = "full-scan height-1 clouds are column-major and staggered", true);
+  else if (stagger_ == StaggerMode::Auto)
     l.staggered = l.column_major ? (why = "column-major clouds are always staggered", true) : detect_staggered(cloud, f, false, why);
   else
     l.staggered = stagger_ == StaggerMode::Staggered;
@@ -109,10 +119,10 @@ void CloudScanDecoder::init_layout(const rosbag::PointCloud2& cloud) {
 LidarScan CloudScanDecoder::decode(const rosbag::PointCloud2& cloud, uint64_t scan_index) {
   if (!layout_) init_layout(cloud);
   const CloudLayout& l = *layout_;
-  if (static_cast<int>(cloud.height) != l.height || static_cast<int>(cloud.width) != l.width)
+  if (cloud.height != cloud_height_ || cloud.width != cloud_width_)
     throw InputError(name_ + ": cloud " + std::to_string(scan_index) + " is " + std::to_string(cloud.height) + "x" +
-                     std::to_string(cloud.width) + ", the stream started with " + std::to_string(l.height) + "x" +
-                     std::to_string(l.width));
+                     std::to_string(cloud.width) + ", the stream started with " + std::to_string(cloud_height_) + "x" +
+                     std::to_string(cloud_width_));
   const OusterCloudFields f(cloud);
   if (!f.x.present || !f.y.present || !f.z.present)
     throw InputError(name_ + ": cloud " + std::to_string(scan_index) + " has no x, y, z fields");

@@ -21,7 +21,8 @@ class CloudScanDecoder {
   CloudScanDecoder(std::shared_ptr<const SensorInfo> sensor, StaggerMode stagger, std::string source_name);
 
   /// Throws InputError for clouds lidarvo cannot organize (no x/y/z, height 1 without a
-  /// metadata-sized width, size changing mid-stream).
+  /// metadata-sized width, size changing mid-stream). A height-1 cloud of exactly H*W points
+  /// (ouster_example 2018) is read column-major with the metadata's H x W.
   LidarScan decode(const rosbag::PointCloud2& cloud, uint64_t scan_index);
 
   /// The sensor used (the metadata, or the one synthesized from the first cloud); null before it.
@@ -39,6 +40,7 @@ class CloudScanDecoder {
   std::optional<CloudLayout> layout_;
   bool range_trusted_ = false;
   bool has_signal_ = false;
+  uint32_t cloud_height_ = 0, cloud_width_ = 0;  ///< as the messages declare them
 };
 
 }  // namespace lvo::sources
