@@ -1,21 +1,21 @@
-// `lvo demo`: the README's first command ends here. Runs the default pipeline on the real
-// 3-scan OS-1-128 recording from the Ouster SDK samples and compares each step with the
-// reference poses shipped next to it.
-#include <cmath>
+// `lvo demo`: the README's first command ends here. Simulates (once; cached) a short handheld
+// walk through the urban scene with exact ground truth, runs the default pipeline on it,
+// evaluates the trajectory (ATE, per-step error, drift, speed) and writes the report. Needs
+// nothing outside the checkout.
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
-#include <Eigen/Geometry>
+#include <unistd.h>
+
 #include <spdlog/spdlog.h>
 
 #include "args.hpp"
 #include "commands.hpp"
-#include "lvo/errors.hpp"
+#include "lvo/eval/evaluation.hpp"
+#include "lvo/eval/report.hpp"
 #include "lvo/graph/pipeline_config.hpp"
 #include "lvo/runner/runner.hpp"
+#include "lvo/sim/recording.hpp"
 
 namespace fs = std::filesystem;
 
@@ -23,79 +23,107 @@ namespace lvo::cli {
 
 namespace {
 
-/// $LVO_DATA_DIR/ouster-sdk, else ../shared/data/ouster-sdk next to the checkout.
-fs::path find_sample_data() {
-  if (const char* env = std::getenv("LVO_DATA_DIR"); env && *env) return fs::path(env) / "ouster-sdk";
-  return fs::path(LVO_SOURCE_DIR).parent_path() / "shared" / "data" / "ouster-sdk";
+const std::vector<OptionSpec>& demo_options() {
+  static const std::vector<OptionSpec> specs = {
+      {"config", 'c', true, "pipeline YAML (default: configs/default.yaml of this checkout)", "FILE"},
+      {"output", 'o', true, "output folder (default: out/demo)", "DIR"},
+      {"scans", 'n', true, "length of the simulated walk in scans (default 150, 15 s)", "N"},
+      {"seed", 's', true, "seed of the simulated recording (default 1)", "S"},
+      {"regenerate", 0, false, "simulate again even if the cached recording is complete", ""},
+      {"help", 'h', false, "this help", ""},
+  };
+  return specs;
 }
 
-std::vector<Eigen::Matrix4d> read_kitti(const fs::path& path) {
-  std::vector<Eigen::Matrix4d> poses;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) ss >> T(r, c);
-    if (!ss) throw InputError(path.string() + ": expected 12 numbers per line");
-    poses.push_back(T);
+/// The cached recording: <out>/sim-urban-walk-<N>-<seed>, simulated when absent or incomplete.
+sim::SimOptions demo_recording(const fs::path& out, uint64_t scans, uint64_t seed, bool regenerate) {
+  sim::SimOptions o;
+  o.scene = sim::SceneKind::Urban;
+  o.trajectory = sim::TrajectoryKind::Walk;
+  o.scans = scans;
+  o.seed = seed;
+  o.output_dir = (out / ("sim-urban-walk-" + std::to_string(scans) + "-" + std::to_string(seed))).string();
+  if (!regenerate && sim::recording_is_complete(o.output_dir, o)) {
+    spdlog::info("recording: {} (cached; --regenerate to simulate again)", o.output_dir);
+    return o;
   }
-  return poses;
+  spdlog::info("simulating {} scans of a handheld walk through the urban scene -> {}", scans, o.output_dir);
+  const bool tty = ::isatty(STDERR_FILENO);
+  const sim::SimSummary s = sim::write_recording(o, [tty](uint64_t done, uint64_t total) {
+    if (tty) std::fprintf(stderr, "\rsimulating scan %llu/%llu", static_cast<unsigned long long>(done),
+                          static_cast<unsigned long long>(total));
+  });
+  if (tty) std::fprintf(stderr, "\n");
+  spdlog::info("simulated in {:.1f} s ({:.1f} scans/s)", s.seconds_total, s.scans / s.seconds_total);
+  return o;
 }
 
-double angle_deg(const Eigen::Matrix3d& R) { return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI; }
+void print_headline(const eval::Evaluation& e, const std::string& config, const sim::SimOptions& rec,
+                    const RunSummary& run, const fs::path& out) {
+  std::printf("\nlidarvo demo: %s on a simulated handheld urban walk (%llu scans, %.1f m, seed %llu)\n", config.c_str(),
+              static_cast<unsigned long long>(rec.scans), e.drift.gt_path_length_m,
+              static_cast<unsigned long long>(rec.seed));
+  std::printf("  steps:          %llu ok, %llu fallback\n", static_cast<unsigned long long>(run.steps_ok),
+              static_cast<unsigned long long>(run.fallbacks));
+  std::printf("  ATE:            %.3f m RMSE (SE3-aligned), max %.3f m\n", e.ape.t.rmse, e.ape.t.max);
+  std::printf("  per-step error: %.4f m, %.3f deg RMSE\n", e.step.t_rmse_m, e.step.r_rmse_deg);
+  if (e.drift.count > 0)
+    std::printf("  drift:          %.2f %%, %.4f deg/m (%zu segments of 10..80 m)\n", e.drift.t_pct, e.drift.r_deg_per_m,
+                e.drift.count);
+  else
+    std::printf("  drift:          n/a (path shorter than the shortest segment)\n");
+  if (e.speed)
+    std::printf("  speed:          %.1f fps (%.2f ms per scan, pipeline after decode)\n", e.speed->fps,
+                e.speed->ms_per_scan);
+  std::printf("output: %s\n  trajectory  %s\n  report      %s\n  plots       %s/*.png\n  recording   %s\n",
+              out.string().c_str(), (out / "run" / "trajectory.tum").string().c_str(),
+              (out / "report" / "report.html").string().c_str(), (out / "report").string().c_str(),
+              rec.output_dir.c_str());
+}
 
 }  // namespace
 
 int cmd_demo(const std::vector<std::string>& argv) {
-  static const std::vector<OptionSpec> specs = {
-      {"config", 'c', true, "pipeline YAML (default: configs/default.yaml of this checkout)", "FILE"},
-      {"output", 'o', true, "output folder (default: out/demo)", "DIR"},
-      {"help", 'h', false, "this help", ""},
-  };
-  const Args args(argv, specs);
+  const Args args(argv, demo_options());
   if (args.has("help")) {
-    std::printf("usage: lvo demo [-c CONFIG] [-o DIR]\n\n%s", format_options(specs).c_str());
+    std::printf("usage: lvo demo [-c CONFIG] [-o DIR] [--scans N] [--seed S] [--regenerate]\n\n"
+                "Simulates a handheld walk through a city block (cached in DIR), runs the pipeline on it and scores it\n"
+                "against the exact ground truth: DIR/run/ (trajectory, diagnostics), DIR/report/ (metrics, plots,\n"
+                "report.html).\n\n%s",
+                format_options(demo_options()).c_str());
     return 0;
   }
-  const fs::path data = find_sample_data();
-  const fs::path pcap = data / "pcaps" / "OS-1-128_v2.3.0_1024x10_lb_n3.pcap";
-  const fs::path meta = data / "pcaps" / "OS-1-128_v2.3.0_1024x10.json";
-  const fs::path reference = data / "pcaps" / "OS-1-128_v2.3.0_1024x10_lb_n3_poses_kitti.txt";
-  if (!fs::exists(pcap))
-    throw InputError(pcap.string() + ": the demo recording (Ouster SDK sample data) is not there; set LVO_DATA_DIR "
-                     "to the folder holding ouster-sdk/");
-  const std::string config_path = args.get("config").value_or((fs::path(LVO_SOURCE_DIR) / "configs" / "default.yaml").string());
-  RunOptions options;
-  options.input_path = pcap.string();
-  options.source.metadata_path = meta.string();
-  options.output_dir = args.get("output").value_or("out/demo");
-  options.progress = true;
+  if (!args.positionals().empty()) throw UsageError{"unexpected argument '" + args.positionals().front() + "'"};
+  const long long scans = args.get_int("scans", 150);
+  if (scans < 2 || scans > 100000) throw UsageError{"--scans must be in 2..100000"};
+  const long long seed = args.get_int("seed", 1);
+  if (seed < 0) throw UsageError{"--seed must not be negative"};
+  const std::string config_path =
+      args.get("config").value_or((fs::path(LVO_SOURCE_DIR) / "configs" / "default.yaml").string());
+  const fs::path out = args.get("output").value_or("out/demo");
 
   host::PluginRegistry registry;
-  const PipelineConfig config = load_pipeline_config(config_path, registry);
-  const RunSummary s = run_odometry(config, options);
+  const PipelineConfig config = load_pipeline_config(config_path, registry);  // bad configs fail before simulating
+  const sim::SimOptions rec =
+      demo_recording(out, static_cast<uint64_t>(scans), static_cast<uint64_t>(seed), args.has("regenerate"));
+  const sim::RecordingFiles files = sim::recording_files(rec.output_dir);
 
-  // Steps against the reference trajectory (same os_sensor frame, same scans).
-  const std::vector<Eigen::Matrix4d> ref = read_kitti(reference);
-  const std::vector<Eigen::Matrix4d> est = read_kitti(fs::path(options.output_dir) / "trajectory.kitti");
-  std::printf("\nlidarvo demo: %s on %s (%llu scans, %llu ok, %llu fallback)\n", config_path.c_str(), pcap.filename().c_str(),
-              static_cast<unsigned long long>(s.scans), static_cast<unsigned long long>(s.steps_ok),
-              static_cast<unsigned long long>(s.fallbacks));
-  std::printf("%6s %12s %12s %14s %14s\n", "step", "ref_t_m", "est_t_m", "err_t_m", "err_r_deg");
-  for (size_t i = 1; i < std::min(ref.size(), est.size()); ++i) {
-    const Eigen::Matrix4d dref = ref[i - 1].inverse() * ref[i], dest = est[i - 1].inverse() * est[i];
-    const Eigen::Matrix4d E = dref.inverse() * dest;
-    std::printf("%6zu %12.4f %12.4f %14.4f %14.4f\n", i, dref.topRightCorner<3, 1>().norm(), dest.topRightCorner<3, 1>().norm(),
-                E.topRightCorner<3, 1>().norm(), angle_deg(E.topLeftCorner<3, 3>()));
-  }
-  const double ms = s.scans ? s.pipeline_ms_total / s.scans : 0.0;
-  std::printf("speed: %.2f ms per scan after decode (%.0f scans/s)\noutput: %s\n", ms, ms > 0 ? 1000.0 / ms : 0.0,
-              options.output_dir.c_str());
+  RunOptions run;
+  run.input_path = files.pcap;
+  run.output_dir = (out / "run").string();
+  run.progress = true;
+  const RunSummary summary = run_odometry(config, run);
+
+  const std::string est_path = (out / "run" / "trajectory.tum").string();
+  eval::Evaluation e = eval::evaluate(eval::read_trajectory(files.gt_tum), eval::read_trajectory(est_path), {});
+  e.title = fs::path(config_path).stem().string() + " on the simulated urban walk (" + std::to_string(scans) + " scans)";
+  if (const auto diagnostics = eval::diagnostics_next_to(est_path)) e.speed = eval::read_diagnostics_summary(*diagnostics);
+  eval::write_evaluation_report(e, (out / "report").string());
+  print_headline(e, config_path, rec, summary, out);
   return 0;
 }
 
 }  // namespace lvo::cli
 
-LVO_REGISTER_COMMAND("demo", lvo::cli::cmd_demo, "run the default pipeline on the bundled demo recording and score it");
+LVO_REGISTER_COMMAND("demo", lvo::cli::cmd_demo,
+                     "simulate a city walk with ground truth, run the default pipeline on it and score it");

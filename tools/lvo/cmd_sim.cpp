@@ -24,6 +24,7 @@ const std::vector<OptionSpec>& sim_options() {
       {"output", 'o', true, "output folder (created): scan.pcap, scan.json, gt.tum, gt.kitti, sim.json", "DIR"},
       {"no-noise", 0, false, "an ideal sensor: no photon/range noise, no dark counts (values still quantised)", ""},
       {"no-operator", 0, false, "handheld trajectories: leave out the operator's body", ""},
+      {"ambient-rays", 0, true, "rays per pixel for the near-IR channel (default 3; 1 = point sampling, faster)", "N"},
       {"threads", 'j', true, "ray casting threads (default 2)", "N"},
       {"help", 'h', false, "this help", ""},
   };
@@ -60,6 +61,7 @@ sim::SimOptions sim_options_from(const Args& args) {
   o.sensor.noise = !args.has("no-noise");
   o.sensor.operator_body = !args.has("no-operator");
   o.sensor.threads = static_cast<int>(bounded_int(args, "threads", 2, 1, 16));
+  o.sensor.ambient_rays = static_cast<int>(bounded_int(args, "ambient-rays", 3, 1, 16));
   return o;
 }
 

@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "lvo/sim/random.hpp"
 #include "lvo/sim/scene.hpp"
 #include "lvo/sim/textures.hpp"
 
@@ -15,8 +14,7 @@ constexpr double kSkyRayLength_m = 60.0;
 constexpr double kLampReach_m = 8.0;        // lamps further away add little and would need long shadow rays
 }  // namespace
 
-double ambient_photons(const Scene& scene, const SurfacePoint& point, const SurfaceSample& sample, uint64_t ray_key,
-                       RayScratch& scratch) {
+double ambient_photons(const Scene& scene, const SurfacePoint& point, const SurfaceSample& sample, RayScratch& scratch) {
   const Illumination& L = scene.illumination;
   const Eigen::Vector3d& n = point.normal;
   const Eigen::Vector3d origin = point.position + kSurfaceOffset_m * n;
@@ -27,14 +25,14 @@ double ambient_photons(const Scene& scene, const SurfacePoint& point, const Surf
   const double cos_sun = facing > 0 ? facing : -facing * sample.translucency;
   if (cos_sun > 0 && L.sun_photons > 0) {
     const Eigen::Vector3d start = facing > 0 ? origin : Eigen::Vector3d(point.position - kSurfaceOffset_m * n);
-    Ray shadow{start, L.sun_direction, mix64(ray_key ^ 0x5117)};
+    Ray shadow{start, L.sun_direction};
     if (!scene.occluded(shadow, 0.0, kSunRayLength_m, scratch)) irradiance += L.sun_photons * cos_sun;
   }
   // Sky light: one visibility ray half-way between the normal and the zenith stands in for the
   // hemisphere integral (open street: lit; under a tree, a car or a ceiling: bounce light only).
   const double sky_weight = 0.5 + 0.5 * n.z();
   if (sky_weight > 0.05 && L.sky_photons > 0) {
-    Ray up{origin, (n + Eigen::Vector3d::UnitZ()).normalized(), mix64(ray_key ^ 0x5C7)};
+    Ray up{origin, (n + Eigen::Vector3d::UnitZ()).normalized()};
     if (!scene.occluded(up, 0.0, kSkyRayLength_m, scratch)) irradiance += L.sky_photons * sky_weight;
   }
   for (const PointLight& lamp : L.lamps) {
@@ -44,7 +42,7 @@ double ambient_photons(const Scene& scene, const SurfacePoint& point, const Surf
     const double d = std::sqrt(d2);
     const double cos_lamp = n.dot(to_lamp) / d;
     if (cos_lamp <= 0) continue;
-    Ray shadow{origin, to_lamp / d, mix64(ray_key ^ 0x1A3)};
+    Ray shadow{origin, to_lamp / d};
     if (!scene.occluded(shadow, 0.0, d - 0.1, scratch)) irradiance += lamp.photons_at_1m * cos_lamp / std::max(d2, 0.25);
   }
   return sample.ambient_albedo() * irradiance + sample.emission;

@@ -171,12 +171,16 @@ bool intersect_ellipsoid(const Primitive& p, const Ray& ray, double t_min, doubl
   const double t_in = (-b - s) / a, t_out = (-b + s) / a;
   double t = 0;
   if (p.mean_free_path_m > 0.0f) {
-    // Foliage: the leaf the ray meets is at an exponential depth inside the crown; the draw is a
-    // function of the ray and the crown only, so a ray sees the same leaf whatever else it tests.
+    // Foliage: the leaf the ray meets is at an exponential depth inside the crown. The draw is a
+    // function of where and in which direction the ray enters (4 cm, ~1 deg cells), not of
+    // the scan: a static sensor sees the same leaves every scan, a moving one sees them change
+    // as its beams sweep over them.
     const double entry = std::max(t_in, t_min);
     if (t_out <= entry) return false;
-    KeyedRng rng(hash_keys({ray.key, std::bit_cast<uint64_t>(p.a.x()), std::bit_cast<uint64_t>(p.a.y()),
-                            std::bit_cast<uint64_t>(p.a.z())}));
+    const Vector3d at = ray.origin + entry * ray.dir;
+    const auto cell = [](double v, double size) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / size))); };
+    KeyedRng rng(hash_keys({cell(at.x(), 0.04), cell(at.y(), 0.04), cell(at.z(), 0.04), cell(ray.dir.x(), 0.02),
+                            cell(ray.dir.y(), 0.02), cell(ray.dir.z(), 0.02), std::bit_cast<uint64_t>(p.a.x())}));
     t = entry + rng.exponential(p.mean_free_path_m);
     if (t >= t_out || t >= t_max) return false;
     Vector3d n(rng.normal(), rng.normal(), rng.normal());  // leaves face every way

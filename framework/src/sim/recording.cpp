@@ -136,7 +136,8 @@ std::string recording_parameters(const SimOptions& o) {
   p << "lidarvo-sim v" << kSimVersion << " scene=" << to_string(o.scene) << " trajectory=" << to_string(o.trajectory)
     << " scans=" << o.scans << " seed=" << o.seed << " profile=" << (o.profile ? to_string(*o.profile) : "default")
     << " meta=" << (o.metadata_path.empty() ? "nominal-OS-1-128" : fs::absolute(o.metadata_path).string())
-    << " noise=" << (o.sensor.noise ? 1 : 0) << " operator=" << (o.sensor.operator_body ? 1 : 0);
+    << " noise=" << (o.sensor.noise ? 1 : 0) << " operator=" << (o.sensor.operator_body ? 1 : 0)
+    << " ambient_rays=" << o.sensor.ambient_rays << " sweep_motion=" << (o.sensor.motion_during_sweep ? 1 : 0);
   return json_safe(p.str());
 }
 

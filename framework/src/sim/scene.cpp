@@ -83,8 +83,9 @@ bool Scene::occluded(const Ray& ray, double t_min, double t_max, RayScratch& scr
   return blocked;
 }
 
-SurfaceSample Scene::shade(const Ray& ray, const SurfaceHit& hit) const {
+SurfaceSample Scene::shade(const Ray& ray, const SurfaceHit& hit, double footprint_m) const {
   SurfacePoint p;
+  p.footprint_m = footprint_m;
   p.position = ray.origin + hit.t * ray.dir;
   p.normal = hit.normal;
   p.uv = hit.uv;

@@ -34,7 +34,7 @@ Materials make_materials(Scene& scene, uint64_t seed) {
   m.frame = scene.add_material(material::paint(seed + 6, 0.45));
   m.baseboard = scene.add_material(material::uniform(0.08));
   m.radiator = scene.add_material([](const SurfacePoint& s) {
-    return SurfaceSample{texture::on_grid_line(s.uv.x(), 0.06, 0.02) ? 0.25 : 0.6};  // ribs
+    return SurfaceSample{0.6 - 0.35 * texture::line_coverage(s.uv.x(), 0.06, 0.02, s.footprint_m)};  // ribs
   });
   m.poster = scene.add_material(material::poster(seed + 7));
   m.lamp = scene.add_material(material::lamp(180.0));

@@ -62,7 +62,7 @@ void add_far_objects(Scene& scene, const Palette& pal, const Terrain& terrain, u
   const auto ground = [&](double x, double y) { return Vector3d(x, y, terrain(x, y)); };
   // Shipping container and a site shed.
   const uint16_t steel = scene.add_material([seed](const SurfacePoint& s) {
-    return SurfaceSample{texture::on_grid_line(s.uv.x(), 0.3, 0.1) ? 0.22 : 0.32};  // corrugation
+    return SurfaceSample{0.32 - 0.1 * texture::line_coverage(s.uv.x(), 0.3, 0.1, s.footprint_m)};  // corrugation
   });
   const Vector3d c = ground(-52, 38);
   scene.add(make_box_yaw(c + Vector3d(0, 0, 1.2), {3.05, 1.22, 1.3}, 0.4, steel));

@@ -24,9 +24,9 @@ Vector3d place(const Vector3d& origin, double yaw, double x, double y, double z)
 Shader car_cabin_shader() {
   return [](const SurfacePoint& s) {
     if (s.face >= 4) return SurfaceSample{0.3};  // roof
-    const double u = s.uv.x(), v = s.uv.y();
-    const bool pillar = texture::on_grid_line(u, 0.85, 0.12) || v < 0.08 || v > 0.46;
-    return pillar ? SurfaceSample{0.3} : SurfaceSample{0.03, 0.0, 0.15};
+    const double u = s.uv.x(), v = s.uv.y(), f = s.footprint_m;
+    const double window = (1.0 - texture::line_coverage(u, 0.85, 0.12, f)) * texture::interval_coverage(v, 0.08, 0.46, f);
+    return blend(SurfaceSample{0.3}, SurfaceSample{0.03, 0.0, 0.15}, window);
   };
 }
 
@@ -43,8 +43,9 @@ Palette make_palette(Scene& scene, uint64_t seed) {
   p.retro_sign = scene.add_material(material::retro_sign(seed + 5));
   // Number plates are retroreflective, with dark characters.
   p.plate = scene.add_material([](const SurfacePoint& s) {
-    const bool character = texture::on_grid_line(s.uv.x(), 0.07, 0.03) && s.uv.y() > 0.02 && s.uv.y() < 0.09;
-    return character ? SurfaceSample{0.05} : SurfaceSample{0.6, 40.0};
+    const double f = s.footprint_m;
+    const double ink = texture::line_coverage(s.uv.x(), 0.07, 0.03, f) * texture::interval_coverage(s.uv.y(), 0.02, 0.09, f);
+    return blend(SurfaceSample{0.6, 40.0}, SurfaceSample{0.05}, ink);
   });
   p.plastic_dark = scene.add_material(material::paint(seed + 6, 0.08));
   p.concrete = scene.add_material(material::concrete(seed + 7));

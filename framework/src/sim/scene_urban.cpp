@@ -34,8 +34,7 @@ void add_ground(Scene& scene, uint64_t seed) {
     const double x = s.position.x(), y = s.position.y();
     if (std::abs(x) > 1.5 * kPitchX || std::abs(y) > 1.5 * kPitchY) return lawn(s);  // beyond the town
     // Road paint: titanium white with glass beads, a little retroreflective.
-    if (road_paint(x, y)) return SurfaceSample{0.62, 1.5};
-    return road(s);
+    return blend(road(s), SurfaceSample{0.62, 1.5}, road_paint(x, y, s.footprint_m));
   });
   add_flat_ground(scene, ground, -kWorldHalf, -kWorldHalf, kWorldHalf, kWorldHalf, 0.0);
 }

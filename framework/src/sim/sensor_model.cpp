@@ -5,6 +5,8 @@
 #include <exception>
 #include <thread>
 
+#include <Eigen/Geometry>
+
 #include "lvo/ouster/packet_encoder.hpp"
 
 namespace lvo::sim {
@@ -47,6 +49,11 @@ SensorModel::SensorModel(std::shared_ptr<const SensorInfo> sensor, const Scene& 
     direction_sensor_[k] = d;
     origin_sensor_m_[k] = o + beam_offset_m_ * d;
   }
+  // A pixel sees about one column by one beam spacing: the larger of the two sets the footprint.
+  const auto [lo, hi] = std::minmax_element(sensor_->beam_altitude_angles_deg.begin(), sensor_->beam_altitude_angles_deg.end());
+  beam_spacing_rad_ = H > 1 ? (*hi - *lo) * M_PI / 180.0 / (H - 1) : 0.0;
+  column_angle_rad_ = 2 * M_PI / W;
+  pixel_angle_rad_ = std::max(column_angle_rad_, beam_spacing_rad_);
   dark_count_photons_.resize(static_cast<std::size_t>(H));
   for (int i = 0; i < H; ++i)
     dark_count_photons_[i] = options_.nir_dark_count_max_photons * unit_from_hash(hash_keys({seed_, 0xDA4C, uint64_t(i)}));
@@ -67,6 +74,34 @@ Eigen::Isometry3d SensorModel::T_world_sensor(uint64_t timestamp_ns) const {
   return trajectory_.T_world_sensor(trajectory_time_s(timestamp_ns));
 }
 
+double SensorModel::ambient_along(const Ray& ray, RayScratch& scratch) const {
+  SurfaceHit hit;
+  if (!scene_.intersect(ray, 1e-4, options_.trace_limit_m, hit, scratch)) return sky_photons(scene_.illumination, ray.dir);
+  SurfacePoint point;
+  point.position = ray.origin + hit.t * ray.dir;
+  point.normal = hit.normal;
+  const double cos_incidence = std::abs(hit.normal.dot(ray.dir));
+  const double footprint_m = hit.t * pixel_angle_rad_ / std::sqrt(std::max(cos_incidence, 0.05));
+  return ambient_photons(scene_, point, scene_.shade(ray, hit, footprint_m), scratch);
+}
+
+double SensorModel::pixel_ambient(double first, const Ray& beam, const Eigen::Vector3d& up, uint64_t key,
+                                  RayScratch& scratch) const {
+  const int rays = std::max(1, options_.ambient_rays);
+  if (rays == 1) return first;
+  // Jitter in azimuth about the sensor's up axis and in elevation about the horizontal axis
+  // across the beam, within half a column and half a beam spacing.
+  const Eigen::Vector3d across = up.cross(beam.dir).normalized();
+  KeyedRng jitter(key ^ 0xA3B1);
+  double sum = first;
+  for (int j = 1; j < rays; ++j) {
+    const double da = (jitter.uniform() - 0.5) * column_angle_rad_, de = (jitter.uniform() - 0.5) * beam_spacing_rad_;
+    const Eigen::Vector3d dir = Eigen::AngleAxisd(da, up) * (Eigen::AngleAxisd(de, across) * beam.dir);
+    sum += ambient_along(Ray{beam.origin, dir.normalized()}, scratch);
+  }
+  return sum / rays;
+}
+
 void SensorModel::simulate_columns(uint64_t k, int m_begin, int m_end, ouster::RawFrame& f, FrameTruth* truth) const {
   const int H = sensor_->pixels_per_column, W = sensor_->columns_per_frame;
   RayScratch scratch = scene_.make_scratch();
@@ -80,21 +115,22 @@ void SensorModel::simulate_columns(uint64_t k, int m_begin, int m_end, ouster::R
     if (format_.encoder_count.present()) f.encoder_count[um] = static_cast<uint64_t>(m) * 90112u / static_cast<uint64_t>(W);
     if (!sensor_->in_column_window(m)) continue;  // the sensor sends these with status 0, zeros
     f.status[um] = valid_status;
-    const Eigen::Isometry3d T_ws = T_world_sensor(f.timestamp_ns[um]);
+    const Eigen::Isometry3d T_ws =
+        T_world_sensor(options_.motion_during_sweep ? f.timestamp_ns[um] : column_timestamp_ns(k, 0));
     for (int i = 0; i < H; ++i) {
       const std::size_t px = static_cast<std::size_t>(i) * static_cast<std::size_t>(W) + um;
       const uint64_t key = hash_keys({seed_, k, um, static_cast<uint64_t>(i)});
       KeyedRng rng(key ^ 0x9E37);
       KeyedRng* noise = options_.noise ? &rng : nullptr;
       const double dark = options_.noise ? dark_count_photons_[i] : 0.0;
-      const Ray ray{T_ws * origin_sensor_m_[px], T_ws.linear() * direction_sensor_[px], key};
+      const Ray ray{T_ws * origin_sensor_m_[px], T_ws.linear() * direction_sensor_[px]};
 
       // The operator's body is rigid with the sensor: intersect it in the sensor frame.
       double t_limit = options_.trace_limit_m;
       SurfaceHit body_hit;
       bool on_body = false;
       for (const Primitive& part : operator_body_) {
-        const Ray local{origin_sensor_m_[px], direction_sensor_[px], key};
+        const Ray local{origin_sensor_m_[px], direction_sensor_[px]};
         if (intersect(part, local, 0.0, t_limit, body_hit)) {
           t_limit = body_hit.t;
           on_body = true;
@@ -107,22 +143,21 @@ void SensorModel::simulate_columns(uint64_t k, int m_begin, int m_end, ouster::R
       if (on_scene || on_body) {
         SurfacePoint point;
         SurfaceSample surface = kOperatorSurface;
-        if (on_scene) {
-          surface = scene_.shade(ray, hit);
-          point.position = ray.origin + hit.t * ray.dir;
-          point.normal = hit.normal;
-        } else {
-          hit = body_hit;
-          point.position = ray.origin + hit.t * ray.dir;
-          point.normal = T_ws.linear() * body_hit.normal;
-        }
+        if (!on_scene) hit = body_hit;
+        point.position = ray.origin + hit.t * ray.dir;
+        point.normal = on_scene ? hit.normal : Eigen::Vector3d(T_ws.linear() * body_hit.normal);
         const double range_m = hit.t + beam_offset_m_;
         const double cos_incidence = std::abs(point.normal.dot(ray.dir));
-        const double ambient = ambient_photons(scene_, point, surface, key, scratch);
+        // The pixel's footprint on the surface (area-equivalent: stretched by 1/sqrt(cos)).
+        const double footprint_m = hit.t * pixel_angle_rad_ / std::sqrt(std::max(cos_incidence, 0.05));
+        if (on_scene) surface = scene_.shade(ray, hit, footprint_m);
+        double ambient = ambient_photons(scene_, point, surface, scratch);
+        if (on_scene) ambient = pixel_ambient(ambient, ray, T_ws.linear().col(2), key, scratch);
         pm = measure_surface(range_m, cos_incidence, surface, ambient, dark, rp, noise);
         true_range = static_cast<float>(range_m);
       } else {
-        pm = measure_no_surface(sky_photons(scene_.illumination, ray.dir), dark, rp, noise);
+        const double sky = pixel_ambient(sky_photons(scene_.illumination, ray.dir), ray, T_ws.linear().col(2), key, scratch);
+        pm = measure_no_surface(sky, dark, rp, noise);
       }
       f.range_mm[px] = pm.range_mm;
       if (!f.signal.empty()) f.signal[px] = pm.signal;

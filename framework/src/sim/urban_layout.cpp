@@ -26,35 +26,40 @@ double ground_height(double x, double y) {
 namespace {
 
 /// Markings of one road running along u (the across-road coordinate is w from the road's
-/// centre line); `crossings` are the u of the roads meeting it.
-bool paint_on_road(double u, double w, const double (&crossings)[2]) {
+/// centre line); `crossings` are the u of the roads meeting it. Coverage of a footprint f.
+double paint_on_road(double u, double w, const double (&crossings)[2], double f) {
+  using texture::interval_coverage;
   double d = 1e9, signed_d = 0;
   for (const double c : crossings)
     if (std::abs(u - c) < d) {
       d = std::abs(u - c);
       signed_d = u - c;
     }
-  if (d < kRoadHalf) return false;  // inside the intersection
+  if (d < kRoadHalf) return 0.0;  // inside the intersection
   const double aw = std::abs(w);
-  if (aw > kRoadHalf - 0.15) return false;  // gutter
-  if (d > 5.5 && d < 8.5) return std::fmod(w + 100.0, 1.0) < 0.5;  // zebra crossing
-  if (d > 8.8 && d < 9.2) return signed_d * w > 0 && aw < kRoadHalf - 0.3;  // stop line on the incoming lane
-  if (d > 9.5 && aw < 0.06) return std::fmod(u + 1000.0, 6.0) < 3.0;  // centre dashes
-  if (d > 9.5 && std::abs(aw - 2.8) < 0.05) return true;            // parking lane line
-  if (d > 10.0 && aw > 2.8 && texture::on_grid_line(u, 5.5, 0.1)) return true;  // parking bays
-  return false;
+  const double carriageway = interval_coverage(aw, -1.0, kRoadHalf - 0.15, f);  // not the gutter
+  // Zebra crossing: stripes along the road, 0.5 m wide, 5.5..8.5 m from the crossing road's centre.
+  const double zebra = interval_coverage(d, 5.5, 8.5, f) * texture::pulse_coverage(w, 1.0, 0.0, 0.5, f);
+  // Stop line across the incoming lane (right-hand traffic).
+  const double stop = signed_d * w > 0 ? interval_coverage(d, 8.8, 9.2, f) * interval_coverage(aw, -1.0, kRoadHalf - 0.3, f) : 0.0;
+  const double lines = interval_coverage(d, 9.5, 1e9, f);
+  const double centre = interval_coverage(w, -0.06, 0.06, f) * texture::pulse_coverage(u, 6.0, 0.0, 3.0, f);
+  const double parking_line = interval_coverage(aw, 2.75, 2.85, f);
+  const double bays = interval_coverage(d, 10.0, 1e9, f) * interval_coverage(aw, 2.8, 1e9, f) *
+                      texture::line_coverage(u, 5.5, 0.1, f);
+  return carriageway * std::min(1.0, zebra + stop + lines * (centre + parking_line) + bays);
 }
 
 }  // namespace
 
-bool road_paint(double x, double y) {
+double road_paint(double x, double y, double footprint_m) {
   const double span_x = 1.5 * kPitchX - kRoadHalf, span_y = 1.5 * kPitchY - kRoadHalf;
   const double xs[2] = {-0.5 * kPitchX, 0.5 * kPitchX}, ys[2] = {-0.5 * kPitchY, 0.5 * kPitchY};
   for (const double yc : ys)
-    if (std::abs(y - yc) < kRoadHalf && std::abs(x) < span_x) return paint_on_road(x, y - yc, xs);
+    if (std::abs(y - yc) < kRoadHalf && std::abs(x) < span_x) return paint_on_road(x, y - yc, xs, footprint_m);
   for (const double xc : xs)
-    if (std::abs(x - xc) < kRoadHalf && std::abs(y) < span_y) return paint_on_road(y, xc - x, ys);
-  return false;
+    if (std::abs(x - xc) < kRoadHalf && std::abs(y) < span_y) return paint_on_road(y, xc - x, ys, footprint_m);
+  return 0.0;
 }
 
 std::vector<Eigen::Vector2d> walk_route() {

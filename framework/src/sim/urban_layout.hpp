@@ -25,8 +25,9 @@ inline Eigen::Vector2d block_center(int i, int j) { return {i * kPitchX, j * kPi
 
 /// Walkable height at (x, y): road 0, sidewalks kKerb, the plaza, ramp and stairs.
 double ground_height(double x, double y);
-/// True where the road carries white paint (centre dashes, parking lines, zebra crossings, stop lines).
-bool road_paint(double x, double y);
+/// How much of a footprint at (x, y) is white road paint (centre dashes, parking lines, zebra
+/// crossings, stop lines), 0..1.
+double road_paint(double x, double y, double footprint_m);
 /// The routes of the scene (closed polylines).
 std::vector<Eigen::Vector2d> walk_route();
 std::vector<Eigen::Vector2d> loop_route();

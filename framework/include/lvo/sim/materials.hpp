@@ -15,6 +15,8 @@ struct SurfacePoint {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   ///< world, facing the viewer
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();        ///< surface coordinates, metres
   int face = 0;                                        ///< see SurfaceHit::face
+  /// Size of the pixel's footprint on the surface (metres): textures are box-filtered over it.
+  double footprint_m = 0.0;
 };
 
 struct SurfaceSample {
@@ -27,6 +29,9 @@ struct SurfaceSample {
 };
 
 using Shader = std::function<SurfaceSample(const SurfacePoint&)>;
+
+/// Linear blend a + t (b - a) of two samples (texture coverage between two materials).
+SurfaceSample blend(const SurfaceSample& a, const SurfaceSample& b, double t);
 
 /// The material library the scene builders use. Albedos are typical 865 nm values: vegetation is
 /// bright in the near-IR (~0.5), asphalt dark (~0.1), glass transmits (almost no return).

@@ -12,7 +12,6 @@ namespace lvo::sim {
 struct Ray {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   Eigen::Vector3d dir = Eigen::Vector3d::UnitX();  ///< unit length
-  uint64_t key = 0;  ///< identifies the ray (scan, column, beam) for the stochastic foliage
 };
 
 struct Aabb {

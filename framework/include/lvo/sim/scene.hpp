@@ -66,8 +66,8 @@ class Scene {
   bool intersect(const Ray& ray, double t_min, double t_max, SurfaceHit& hit, RayScratch& scratch) const;
   /// Whether anything lies on the ray in (t_min, t_max) (shadow rays).
   bool occluded(const Ray& ray, double t_min, double t_max, RayScratch& scratch) const;
-  /// The material sample at a hit of `ray`.
-  SurfaceSample shade(const Ray& ray, const SurfaceHit& hit) const;
+  /// The material sample at a hit of `ray`, box-filtered over a footprint of footprint_m.
+  SurfaceSample shade(const Ray& ray, const SurfaceHit& hit, double footprint_m = 0.0) const;
 
   const std::vector<Primitive>& primitives() const { return primitives_; }
   std::size_t material_count() const { return shaders_.size(); }
@@ -83,9 +83,8 @@ class Scene {
 
 /// Near-IR photons a surface point receives and sends back towards the sensor (sun with a
 /// shadow ray, sky with a visibility ray, bounce light, lamps with inverse-square fall-off),
-/// before sensor noise. ray_key makes the secondary rays' passage through foliage random per pixel.
-double ambient_photons(const Scene& scene, const SurfacePoint& point, const SurfaceSample& sample, uint64_t ray_key,
-                       RayScratch& scratch);
+/// before sensor noise.
+double ambient_photons(const Scene& scene, const SurfacePoint& point, const SurfaceSample& sample, RayScratch& scratch);
 /// Near-IR photons of a pixel that sees no surface (sky with clouds) in world direction dir.
 double sky_photons(const Illumination& light, const Eigen::Vector3d& dir);
 

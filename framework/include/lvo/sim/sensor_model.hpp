@@ -27,6 +27,15 @@ struct SensorModelOptions {
   /// Per-beam dark counts of the near-IR channel are drawn in [0, this) (the stripes the SDK's
   /// BeamUniformityCorrector removes).
   double nir_dark_count_max_photons = 40.0;
+  /// true (a real spinning sensor): each column is fired from the pose at its own time, so a
+  /// moving sensor's scans are distorted. false: every column of scan k from the pose at its
+  /// column-0 time (an idealised, undistorted sensor; timestamps are unchanged).
+  bool motion_during_sweep = true;
+  /// Rays per pixel for the passive near-IR: a real pixel integrates the light over its field of
+  /// view, so edges, shadows and fine texture average out instead of aliasing into patterns that
+  /// stick to the pixel grid (which biases image trackers towards zero motion). The first ray
+  /// is the laser beam's; the others are jittered over the pixel. 1 = point sampling.
+  int ambient_rays = 3;
   /// Handheld trajectories: model the operator's body behind/below the sensor.
   bool operator_body = true;
   int threads = 2;
@@ -65,6 +74,11 @@ class SensorModel {
 
  private:
   void simulate_columns(uint64_t k, int m_begin, int m_end, ouster::RawFrame& frame, FrameTruth* truth) const;
+  /// Near-IR photons along a ray from the sensor: the surface it meets, or the sky.
+  double ambient_along(const Ray& ray, RayScratch& scratch) const;
+  /// Mean near-IR over the pixel: `first` (the beam's own) plus ambient_rays - 1 rays jittered
+  /// within the pixel around `beam`.
+  double pixel_ambient(double first, const Ray& beam, const Eigen::Vector3d& up, uint64_t key, RayScratch& scratch) const;
 
   std::shared_ptr<const SensorInfo> sensor_;
   const Scene& scene_;
@@ -74,6 +88,8 @@ class SensorModel {
   ouster::PacketFormat format_;
   // Per staggered pixel (i * W + m), in os_sensor: beam origin (metres) and unit direction.
   std::vector<Eigen::Vector3d> origin_sensor_m_, direction_sensor_;
+  double pixel_angle_rad_ = 0;               ///< angular size of a pixel (footprint of textures)
+  double column_angle_rad_ = 0, beam_spacing_rad_ = 0;
   double beam_offset_m_ = 0;                 ///< added to the beam-origin distance in the range (LUT's n)
   std::vector<double> dark_count_photons_;   ///< per beam
   std::vector<Primitive> operator_body_;     ///< in the os_sensor frame
