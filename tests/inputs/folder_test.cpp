@@ -184,6 +184,23 @@ TEST(FolderSource, KittiSequenceWithTimesFromARealScanRunsThePipeline) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto traj = test::data_lines((dir.path() / "out" / "trajectory.tum").string());
   ASSERT_EQ(traj.size(), 3u);
+  // lvo convert turns the folder into a replayable pcap + JSON of the beam model: same pixels,
+  // range to the mm, XYZ now the pixel-centre direction x range.
+  const auto pcap = dir.path() / "kitti.pcap";
+  const auto c = test::run_lvo({"convert", "-i", dir.path().string(), "--beam-rows", "128", "--beam-fov-up", "21", "--beam-fov-down",
+                                "-21", "-o", pcap.string()});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const auto repacked = test::read_all_scans(pcap.string());
+  ASSERT_EQ(repacked.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(repacked[i].valid, organized[i].valid);
+    EXPECT_EQ(repacked[i].column_timestamp_ns, organized[i].column_timestamp_ns);
+    for (std::size_t k = 0; k < organized[i].range_m.size(); ++k) {
+      ASSERT_NEAR(repacked[i].range_m[k], organized[i].range_m[k], 0.0006) << k;
+      const float* p = &repacked[i].xyz_m[3 * k];
+      ASSERT_NEAR(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]), repacked[i].range_m[k], 1e-3) << k;
+    }
+  }
   // The walker moves forward ~0.22 m per scan in this capture (the pcap run's first step).
   double t, x, y, z;
   ASSERT_EQ(std::sscanf(traj[1].c_str(), "%lf %lf %lf %lf", &t, &x, &y, &z), 4);

@@ -40,6 +40,11 @@ const std::vector<OptionSpec>& convert_options() {
       {"format", 0, true, "input format instead of detecting it: pcap|bag|kitti|pcd|ply", "FMT"},
       {"topic", 0, true, "input bag topic (default: first PointCloud2, else first lidar packet topic)", "TOPIC"},
       {"staggered", 0, true, "input PointCloud2 columns: auto, yes, no", "MODE"},
+      {"beam-rows", 0, true, "organizing KITTI/PCD/PLY clouds: rows (default kitti 64, else 128)", "N"},
+      {"beam-columns", 0, true, "organizing clouds: columns (default 1024; pcap output needs 512, 1024 or 2048)", "N"},
+      {"beam-fov-up", 0, true, "organizing clouds: top row elevation, deg", "DEG"},
+      {"beam-fov-down", 0, true, "organizing clouds: bottom row elevation, deg", "DEG"},
+      {"beam-rate", 0, true, "organizing clouds: scan rate without times.txt (default 10)", "HZ"},
       {"max-scans", 0, true, "stop after N scans (scan conversion only)", "N"},
       {"help", 'h', false, "this help", ""},
   };
@@ -120,6 +125,16 @@ void write_text_atomically(const std::string& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
+/// Removes a temporary output unless the conversion finished (never leave half a file behind).
+struct TempFileGuard {
+  std::string path;
+  bool done = false;
+  ~TempFileGuard() {
+    std::error_code ec;
+    if (!done) fs::remove(path, ec);
+  }
+};
+
 struct BagOut {
   rosbag::BagWriter writer;
   uint32_t data_conn = 0, meta_conn = 0;
@@ -158,6 +173,11 @@ int cmd_convert(const std::vector<std::string>& argv) {
   so.format = args.get("format").value_or("");
   so.topic = args.get("topic").value_or("");
   so.staggered = args.get("staggered").value_or("auto");
+  so.beam_model.rows = static_cast<int>(args.get_int("beam-rows", 0));
+  so.beam_model.columns = static_cast<int>(args.get_int("beam-columns", 0));
+  so.beam_model.fov_up_deg = args.get_double("beam-fov-up", so.beam_model.fov_up_deg);
+  so.beam_model.fov_down_deg = args.get_double("beam-fov-down", so.beam_model.fov_down_deg);
+  so.beam_model.frame_rate_hz = args.get_double("beam-rate", 0.0);
   if (input.rfind("udp://", 0) == 0) throw UsageError{"convert reads recordings; record a live sensor with `lvo run` instead"};
   const std::string ext = fs::path(output).extension().string();
   if (ext != ".pcap" && ext != ".bag") throw UsageError{"--output must end in .pcap or .bag"};
@@ -175,11 +195,13 @@ int cmd_convert(const std::vector<std::string>& argv) {
   uint64_t written = 0;
   if (packet_copy) {
     if (ext == ".pcap") {
+      TempFileGuard guard{output + ".tmp"};
       ouster::PcapWriter pcap(output + ".tmp");
       const auto port = static_cast<uint16_t>(packets->sensor.udp_port_lidar ? packets->sensor.udp_port_lidar : 7502);
       while (auto p = packets->next()) pcap.write_udp(p->time_ns, port, port, p->payload), ++written;
       pcap.close();
       fs::rename(output + ".tmp", output);
+      guard.done = true;
       write_text_atomically(default_metadata_path(output), packets->meta_text);
     } else {
       BagOut bag(output, compression, true);
@@ -196,6 +218,7 @@ int cmd_convert(const std::vector<std::string>& argv) {
   spdlog::info("convert: input {}", source->describe());
   std::unique_ptr<ouster::PcapWriter> pcap;
   std::unique_ptr<BagOut> bag;
+  TempFileGuard guard{output + ".tmp", ext != ".pcap"};
   if (ext == ".pcap") pcap = std::make_unique<ouster::PcapWriter>(output + ".tmp");
   else bag = std::make_unique<BagOut>(output, compression, false);
   std::string meta;
@@ -208,7 +231,15 @@ int cmd_convert(const std::vector<std::string>& argv) {
     if (bag) {
       bag->write(scan->timestamp_ns(), rosbag::encode_point_cloud2(sources::make_ouster_cloud(*scan)), meta);
     } else {
-      if (!format) format = ouster::make_packet_format(sensor);
+      if (!format) {
+        int columns = 0;
+        double rate = 0;
+        // The JSON written beside the pcap must name a real lidar_mode for readers to accept it.
+        if (!ouster::parse_lidar_mode(sensor.lidar_mode, columns, rate) || columns != sensor.columns_per_frame)
+          throw UsageError{"a pcap needs an Ouster lidar mode (512, 1024 or 2048 columns at 10/20 Hz, 4096x5); the input has " +
+                           sensor.lidar_mode + " (set --beam-columns/--beam-rate)"};
+        format = ouster::make_packet_format(sensor);
+      }
       ouster::RawFrame raw = sources::scan_to_raw_frame(*scan, sensor);
       ouster::quantize_to_format(raw, *format);
       const auto port = static_cast<uint16_t>(sensor.udp_port_lidar ? sensor.udp_port_lidar : 7502);
@@ -224,6 +255,7 @@ int cmd_convert(const std::vector<std::string>& argv) {
   if (pcap) {
     pcap->close();
     fs::rename(output + ".tmp", output);
+    guard.done = true;
     write_text_atomically(default_metadata_path(output), meta);
   }
   spdlog::info("convert: {} scans -> {}", written, output);

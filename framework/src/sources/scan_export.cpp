@@ -1,5 +1,6 @@
 #include "lvo/sources/scan_export.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -100,7 +101,11 @@ std::string sensor_metadata_json(const SensorInfo& s) {
                    s.prod_sn.empty() ? "0" : s.prod_sn, s.fw_rev.empty() ? "lvo-convert" : s.fw_rev);
   j += fmt::format("  \"lidar_mode\": \"{}\",\n  \"initialization_id\": {},\n", s.lidar_mode, s.initialization_id);
   j += "  \"beam_altitude_angles\": " + json_array(s.beam_altitude_angles_deg) + ",\n";
-  j += "  \"beam_azimuth_angles\": " + json_array(s.beam_azimuth_angles_deg) + ",\n";
+  // Metadata readers (the SDK's and ours) reject an all-zero angle array as uncalibrated; a beam
+  // model has exactly zero offsets, so one entry carries 1e-12 deg (no effect at float precision).
+  std::vector<double> azimuth = s.beam_azimuth_angles_deg;
+  if (!azimuth.empty() && std::all_of(azimuth.begin(), azimuth.end(), [](double a) { return a == 0.0; })) azimuth[0] = 1e-12;
+  j += "  \"beam_azimuth_angles\": " + json_array(azimuth) + ",\n";
   j += fmt::format("  \"lidar_origin_to_beam_origin_mm\": {},\n", s.lidar_origin_to_beam_origin_mm);
   j += "  \"beam_to_lidar_transform\": " + json_array(s.beam_to_lidar_transform) + ",\n";
   j += "  \"lidar_to_sensor_transform\": " + json_array(s.lidar_to_sensor_transform) + ",\n";
