@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <memory>
 
 #include <opencv2/core.hpp>
 
@@ -10,6 +11,7 @@
 #include "descriptor_frontend.hpp"
 #include "feature_detectors.hpp"
 #include "klt_tracker.hpp"
+#include "orb_detection.hpp"
 #include "lvo/pipeline/pipeline.hpp"
 #include "photon_projector.hpp"
 
@@ -26,6 +28,18 @@ FrameImage project(const LidarScan& scan, uint64_t id) {
   PhotonProjector projector(PhotonChannel::kSignal, PhotonProjectorConfig{});
   const ProjectedImage& p = projector.project(make_scan_view(scan));
   return FrameImage{id, p.image.clone(), p.mask.clone()};
+}
+
+// The orb frontend as the plugin builds it: OrbDetector detects, cv::ORB describes.
+DescriptorFrontend make_orb_frontend_default() {
+  const OrbConfig orb;
+  const DescriptorFrontendConfig config;
+  const int detections = config.max_features * config.detect_oversample;
+  auto detector = std::make_shared<OrbDetector>(orb, detections);
+  return DescriptorFrontend(make_orb(orb, detections), orb_band_px(orb), config,
+                            [detector](const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints) {
+                              detector->detect(image, mask, keypoints);
+                            });
 }
 
 const Frames& frames(const microbench::SampleData& d) {
@@ -61,9 +75,7 @@ void run_sequence(benchmark::State& state, Frontend& frontend, const Frames& f) 
 void BM_OrbFrontendPerScan(benchmark::State& state) {
   LVO_BENCH_REQUIRE_DATA(state, d);
   cv::setNumThreads(1);
-  const OrbConfig orb;
-  const DescriptorFrontendConfig config;
-  DescriptorFrontend frontend(make_orb(orb, config.max_features * config.detect_oversample), orb_band_px(orb), config);
+  DescriptorFrontend frontend = make_orb_frontend_default();
   run_sequence(state, frontend, frames(*d));
 }
 BENCHMARK(BM_OrbFrontendPerScan)->Unit(benchmark::kMillisecond);
@@ -88,9 +100,7 @@ BENCHMARK(BM_KltFrontendPerScan)->Unit(benchmark::kMillisecond);
 void BM_OrbDetectDescribe(benchmark::State& state) {
   LVO_BENCH_REQUIRE_DATA(state, d);
   cv::setNumThreads(1);
-  const OrbConfig orb;
-  const DescriptorFrontendConfig config;
-  DescriptorFrontend frontend(make_orb(orb, config.max_features * config.detect_oversample), orb_band_px(orb), config);
+  DescriptorFrontend frontend = make_orb_frontend_default();
   for (auto _ : state) benchmark::DoNotOptimize(frontend.detect_and_describe(frames(*d).a).keypoints.size());
 }
 BENCHMARK(BM_OrbDetectDescribe)->Unit(benchmark::kMillisecond);

@@ -108,9 +108,16 @@ class FeatureGrid {
     for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
     std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
     index_.resize(kps.size());
-    for (size_t j = 0; j < kps.size(); ++j) index_[fill[static_cast<size_t>(cell[j])]++] = static_cast<uint32_t>(j);
+    xs_.resize(kps.size());
+    ys_.resize(kps.size());
+    for (size_t j = 0; j < kps.size(); ++j) {
+      const uint32_t slot = fill[static_cast<size_t>(cell[j])]++;
+      index_[slot] = static_cast<uint32_t>(j);
+      xs_[slot] = kps[j].pt.x;  // positions stored in cell order: the scans below read memory in sequence
+      ys_[slot] = kps[j].pt.y;
+    }
   }
-  /// Calls f(j) for every feature in the cells the window [x -+ r] x [y -+ r] touches.
+  /// Calls f(j, x_j, y_j) for every feature in the cells the window [x -+ r] x [y -+ r] touches.
   template <class F>
   void for_each_near(float x, float y, float r, F&& f) const {
     const int cx0 = static_cast<int>(std::floor((x + 0.5f - r) / cell_px_));
@@ -122,7 +129,7 @@ class FeatureGrid {
     for (int cy = cy0; cy <= cy1; ++cy)
       for (int k = 0, cx = cx_first; k < span; ++k, cx = (cx + 1 == cols_) ? 0 : cx + 1) {
         const size_t c = static_cast<size_t>(cy * cols_ + cx);
-        for (uint32_t q = start_[c]; q < start_[c + 1]; ++q) f(index_[q]);
+        for (uint32_t q = start_[c]; q < start_[c + 1]; ++q) f(index_[q], xs_[q], ys_[q]);
       }
   }
 
@@ -135,6 +142,7 @@ class FeatureGrid {
   float cell_px_;
   int cols_, rows_;
   std::vector<uint32_t> start_, index_;
+  std::vector<float> xs_, ys_;
 };
 
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
@@ -153,11 +161,10 @@ void scan_windows(const FeatureSet& prev, const FeatureSet& cur, const Gate& gat
     const cv::Point2f q = wrap_point(prediction.predict_or_shift(prev.keypoints[i].pt), width);  // x in [-0.5, W-0.5)
     predicted[i] = q;
     const uint8_t* da = a.ptr<uint8_t>(static_cast<int>(i));
-    grid.for_each_near(q.x, q.y, radius_px, [&](uint32_t j) {
-      const cv::Point2f c = cur.keypoints[j].pt;
-      if (std::abs(c.y - q.y) > radius_px) return;
+    grid.for_each_near(q.x, q.y, radius_px, [&](uint32_t j, float cx, float cy) {
+      if (std::abs(cy - q.y) > radius_px) return;
       // Circular column offset (both x are wrapped into the image).
-      float dx = c.x - q.x;
+      float dx = cx - q.x;
       if (dx > half_width) dx -= w;
       if (dx < -half_width) dx += w;
       if (std::abs(dx) > radius_px) return;

@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -15,12 +20,19 @@ constexpr int kHarrisBlock = 7;     // cv::ORB scores corners on 7 x 7 blocks
 constexpr int kFastSupport = 4;     // FAST's circle radius 3 + 1 for the neighbours' scores in the non-maximum test
 
 // cv::ORB's Harris measure: Sobel-like integer derivatives over a block, scaled to [0, 1] grey.
-float harris_response(const cv::Mat& img, cv::Point2f pt) {
-  const int r = kHarrisBlock / 2;
-  const int step = static_cast<int>(img.step1());
+// The sums a, b, c are exact integers, so the SSE2 path (8 columns of a block row at once) gives
+// the same float as the scalar one.
+float harris_from_sums(int a, int b, int c) {
   float scale = (1 << 2) * kHarrisBlock * 255.0f;
   scale = 1.0f / scale;
   const float scale_sq_sq = scale * scale * scale * scale;
+  return (static_cast<float>(a) * b - static_cast<float>(c) * c -
+          kHarrisK * (static_cast<float>(a) + b) * (static_cast<float>(a) + b)) * scale_sq_sq;
+}
+
+[[maybe_unused]] float harris_response_scalar(const cv::Mat& img, cv::Point2f pt) {
+  const int r = kHarrisBlock / 2;
+  const int step = static_cast<int>(img.step1());
   const uchar* ptr0 = img.ptr<uchar>(cvRound(pt.y) - r) + (cvRound(pt.x) - r);
   int a = 0, b = 0, c = 0;
   for (int i = 0; i < kHarrisBlock; ++i)
@@ -32,9 +44,46 @@ float harris_response(const cv::Mat& img, cv::Point2f pt) {
       b += iy * iy;
       c += ix * iy;
     }
-  return (static_cast<float>(a) * b - static_cast<float>(c) * c -
-          kHarrisK * (static_cast<float>(a) + b) * (static_cast<float>(a) + b)) * scale_sq_sq;
+  return harris_from_sums(a, b, c);
 }
+
+#if defined(__SSE2__)
+// Needs 1 pixel above/below the block and 2 to the right of it (8-byte loads): keypoints are
+// at least edgeThreshold (>= 5) pixels inside the level image.
+float harris_response(const cv::Mat& img, cv::Point2f pt) {
+  static_assert(kHarrisBlock == 7, "the SSE2 path covers 7 columns with 8 lanes");
+  const int r = kHarrisBlock / 2;
+  const std::ptrdiff_t step = static_cast<std::ptrdiff_t>(img.step1());
+  const uchar* ptr0 = img.ptr<uchar>(cvRound(pt.y) - r) + (cvRound(pt.x) - r);
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i lanes7 = _mm_set_epi16(0, -1, -1, -1, -1, -1, -1, -1);  // lane 7 is column 8: not in the block
+  auto load = [&](const uchar* p) { return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero); };
+  __m128i sa = zero, sb = zero, sc = zero;
+  for (int i = 0; i < kHarrisBlock; ++i) {
+    const uchar* row = ptr0 + i * step;
+    const __m128i ul = load(row - step - 1), um = load(row - step), ur = load(row - step + 1);
+    const __m128i ml = load(row - 1), mr = load(row + 1);
+    const __m128i dl = load(row + step - 1), dm = load(row + step), dr = load(row + step + 1);
+    __m128i ix = _mm_add_epi16(_mm_slli_epi16(_mm_sub_epi16(mr, ml), 1),
+                               _mm_add_epi16(_mm_sub_epi16(ur, ul), _mm_sub_epi16(dr, dl)));
+    __m128i iy = _mm_add_epi16(_mm_slli_epi16(_mm_sub_epi16(dm, um), 1),
+                               _mm_add_epi16(_mm_sub_epi16(dl, ul), _mm_sub_epi16(dr, ur)));
+    ix = _mm_and_si128(ix, lanes7);
+    iy = _mm_and_si128(iy, lanes7);
+    sa = _mm_add_epi32(sa, _mm_madd_epi16(ix, ix));
+    sb = _mm_add_epi32(sb, _mm_madd_epi16(iy, iy));
+    sc = _mm_add_epi32(sc, _mm_madd_epi16(ix, iy));
+  }
+  auto hsum = [](__m128i v) {
+    v = _mm_add_epi32(v, _mm_shuffle_epi32(v, _MM_SHUFFLE(1, 0, 3, 2)));
+    v = _mm_add_epi32(v, _mm_shuffle_epi32(v, _MM_SHUFFLE(2, 3, 0, 1)));
+    return _mm_cvtsi128_si32(v);
+  };
+  return harris_from_sums(hsum(sa), hsum(sb), hsum(sc));
+}
+#else
+float harris_response(const cv::Mat& img, cv::Point2f pt) { return harris_response_scalar(img, pt); }
+#endif
 
 // Intensity-centroid orientation over the circular patch (cv::ORB's IC_Angle), degrees.
 float ic_angle(const cv::Mat& img, cv::Point2f pt, int half_k, const std::vector<int>& umax) {
