@@ -18,12 +18,15 @@ const std::vector<OptionSpec>& sim_options() {
       {"scene", 0, true, "urban | corridor | field (default urban)", "NAME"},
       {"trajectory", 0, true, "walk | loop | crawl | spin (default walk)", "NAME"},
       {"scans", 'n', true, "number of scans (default 100; 10 per second at 1024x10)", "N"},
-      {"profile", 0, true, "UDP profile: RNG19_RFL8_SIG16_NIR16 (default), LEGACY, RNG15_RFL8_NIR8, ...", "P"},
+      {"profile", 0, true,
+       "UDP profile: RNG19_RFL8_SIG16_NIR16, LEGACY, RNG15_RFL8_NIR8, ... (default: the metadata's; "
+       "RNG19_RFL8_SIG16_NIR16 for the nominal sensor)", "P"},
       {"meta", 'm', true, "sensor metadata JSON to simulate (default: a nominal OS-1-128)", "JSON"},
       {"seed", 's', true, "seed of the scene, trajectory and noise (default 1)", "S"},
       {"output", 'o', true, "output folder (created): scan.pcap, scan.json, gt.tum, gt.kitti, sim.json", "DIR"},
       {"no-noise", 0, false, "an ideal sensor: no photon/range noise, no dark counts (values still quantised)", ""},
       {"no-operator", 0, false, "handheld trajectories: leave out the operator's body", ""},
+      {"no-sweep-motion", 0, false, "fire every column from its scan's column-0 pose (no motion distortion; unrealistic)", ""},
       {"ambient-rays", 0, true, "rays per pixel for the near-IR channel (default 3; 1 = point sampling, faster)", "N"},
       {"threads", 'j', true, "ray casting threads (default 2)", "N"},
       {"help", 'h', false, "this help", ""},
@@ -60,6 +63,7 @@ sim::SimOptions sim_options_from(const Args& args) {
   o.output_dir = args.require("output");
   o.sensor.noise = !args.has("no-noise");
   o.sensor.operator_body = !args.has("no-operator");
+  o.sensor.motion_during_sweep = !args.has("no-sweep-motion");
   o.sensor.threads = static_cast<int>(bounded_int(args, "threads", 2, 1, 16));
   o.sensor.ambient_rays = static_cast<int>(bounded_int(args, "ambient-rays", 3, 1, 16));
   return o;

@@ -25,6 +25,18 @@ void RoundedPath::add_line(const Vector2d& a, const Vector2d& b) {
   length_m_ += len;
 }
 
+double distance_to_polyline(const std::vector<Vector2d>& points, const Vector2d& p, bool closed) {
+  double best = 1e300;
+  const std::size_t n = points.size();
+  for (std::size_t i = 0; i + (closed ? 0 : 1) < n; ++i) {
+    const Vector2d a = points[i], b = points[(i + 1) % n];
+    const Vector2d ab = b - a;
+    const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+    best = std::min(best, (a + t * ab - p).norm());
+  }
+  return n == 1 ? (points[0] - p).norm() : best;
+}
+
 RoundedPath::RoundedPath(const std::vector<Vector2d>& input, bool closed, double corner_radius_m) : closed_(closed) {
   std::vector<Vector2d> w;
   for (const Vector2d& p : input)

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "lvo/sim/random.hpp"
+#include "lvo/sim/rounded_path.hpp"
 #include "lvo/sim/scene_builders.hpp"
 #include "lvo/sim/scene_objects.hpp"
 #include "lvo/sim/textures.hpp"
@@ -33,6 +34,22 @@ struct Terrain {
   }
   double base = 0;  // so that the origin is at height 0
 };
+
+std::vector<Vector2d> walk_route() { return {{-10, -2}, {8, -15}, {36, -16}, {42, 8}, {12, 24}, {-16, 14}}; }
+
+std::vector<Vector2d> loop_route() {
+  std::vector<Vector2d> circle;  // 17 m around the excavator
+  for (int k = 0; k < 16; ++k) {
+    const double a = -M_PI / 2 + k * M_PI / 8;
+    circle.push_back(kExcavator + 17.0 * Vector2d(std::cos(a), std::sin(a)));
+  }
+  return circle;
+}
+
+/// Nothing stands on the routes the trajectories follow.
+bool off_routes(const Vector2d& p, double margin) {
+  return distance_to_polyline(walk_route(), p) > margin && distance_to_polyline(loop_route(), p) > margin;
+}
 
 bool on_track(double x, double y) { return std::abs(y - 7.0 * std::sin(x / 28.0) + 2.0) < 2.2; }
 
@@ -85,13 +102,16 @@ void add_far_objects(Scene& scene, const Palette& pal, const Terrain& terrain, u
     const double a = rng.uniform(0.0, 2 * M_PI), r = rng.uniform(40.0, 120.0);
     const Vector2d p = k < 5 ? Vector2d(-70 + rng.uniform(-12, 12), -60 + rng.uniform(-12, 12))
                              : Vector2d(r * std::cos(a), r * std::sin(a));
-    add_tree(scene, pal, ground(p.x(), p.y()), rng.next_u64(), rng.uniform(1.2, 1.7));
+    const uint64_t tree_seed = rng.next_u64();
+    const double scale = rng.uniform(1.2, 1.7);
+    if (off_routes(p, 4.0)) add_tree(scene, pal, ground(p.x(), p.y()), tree_seed, scale);
   }
   // Boulders near the track.
   const uint16_t rock = scene.add_material(material::concrete(seed + 40, 0.28));
   for (int k = 0; k < 6; ++k) {
     const Vector2d p(rng.uniform(-30.0, 40.0), rng.uniform(-20.0, 25.0));
     const double r = rng.uniform(0.3, 0.8);
+    if (!off_routes(p, 2.0)) continue;
     scene.add(make_ellipsoid(ground(p.x(), p.y()) + Vector3d(0, 0, 0.2 * r), {r * 1.3, r, 0.8 * r}, rock));
   }
 }
@@ -122,10 +142,8 @@ std::unique_ptr<Scene> build_field_scene(uint64_t seed) {
   light.cloud_cover = rng.uniform(0.2, 0.6);
   light.seed = seed;
   scene->ground_height_m = terrain;
-  scene->paths.walk = {{-10, -2}, {8, -15}, {36, -16}, {42, 8}, {12, 24}, {-16, 14}};
-  std::vector<Vector2d> circle;
-  for (int k = 0; k < 16; ++k) circle.push_back(kExcavator + 17.0 * Vector2d(std::cos(-M_PI / 2 + k * M_PI / 8), std::sin(-M_PI / 2 + k * M_PI / 8)));
-  scene->paths.loop = circle;
+  scene->paths.walk = walk_route();
+  scene->paths.loop = loop_route();
   scene->paths.spin_center = {0.0, 0.0};
   scene->paths.corner_radius_m = 3.0;
   scene->build_acceleration(4.0);

@@ -102,10 +102,53 @@ double SensorModel::pixel_ambient(double first, const Ray& beam, const Eigen::Ve
   return sum / rays;
 }
 
+SensorModel::BeamResult SensorModel::measure_beam(uint64_t k, int m, int i, const Eigen::Isometry3d& T_ws,
+                                                  RayScratch& scratch) const {
+  const int W = sensor_->columns_per_frame;
+  const std::size_t px = static_cast<std::size_t>(i) * static_cast<std::size_t>(W) + static_cast<std::size_t>(m);
+  const uint64_t key = hash_keys({seed_, k, static_cast<uint64_t>(m), static_cast<uint64_t>(i)});
+  KeyedRng rng(key ^ 0x9E37);
+  KeyedRng* noise = options_.noise ? &rng : nullptr;
+  const double dark = options_.noise ? dark_count_photons_[i] : 0.0;
+  const Ray ray{T_ws * origin_sensor_m_[px], T_ws.linear() * direction_sensor_[px]};
+  const Eigen::Vector3d up = T_ws.linear().col(2);
+  BeamResult out;
+
+  // The operator's body is rigid with the sensor: intersect it in the sensor frame.
+  double t_limit = options_.trace_limit_m;
+  SurfaceHit hit;
+  for (const Primitive& part : operator_body_)
+    if (intersect(part, Ray{origin_sensor_m_[px], direction_sensor_[px]}, 0.0, t_limit, hit)) {
+      t_limit = hit.t;
+      out.on_operator = true;
+    }
+  if (scene_.intersect(ray, 1e-4, t_limit, hit, scratch)) {
+    out.on_operator = false;
+  } else if (out.on_operator) {
+    hit.normal = T_ws.linear() * hit.normal;
+  } else {  // nothing: sky (or beyond the scene)
+    const double sky = pixel_ambient(sky_photons(scene_.illumination, ray.dir), ray, up, key, scratch);
+    out.pixel = measure_no_surface(sky, dark, options_.radiometry, noise);
+    return out;
+  }
+  SurfacePoint point;
+  point.position = ray.origin + hit.t * ray.dir;
+  point.normal = hit.normal;
+  const double range_m = hit.t + beam_offset_m_;
+  const double cos_incidence = std::abs(point.normal.dot(ray.dir));
+  // The pixel's footprint on the surface (area-equivalent: stretched by 1/sqrt(cos)).
+  const double footprint_m = hit.t * pixel_angle_rad_ / std::sqrt(std::max(cos_incidence, 0.05));
+  const SurfaceSample surface = out.on_operator ? kOperatorSurface : scene_.shade(ray, hit, footprint_m);
+  double ambient = ambient_photons(scene_, point, surface, scratch);
+  if (!out.on_operator) ambient = pixel_ambient(ambient, ray, up, key, scratch);
+  out.pixel = measure_surface(range_m, cos_incidence, surface, ambient, dark, options_.radiometry, noise);
+  out.true_range_m = static_cast<float>(range_m);
+  return out;
+}
+
 void SensorModel::simulate_columns(uint64_t k, int m_begin, int m_end, ouster::RawFrame& f, FrameTruth* truth) const {
   const int H = sensor_->pixels_per_column, W = sensor_->columns_per_frame;
   RayScratch scratch = scene_.make_scratch();
-  const RadiometryParams& rp = options_.radiometry;
   const uint64_t valid_status = ouster::valid_column_status(format_);
   for (int m = m_begin; m < m_end; ++m) {
     const auto um = static_cast<std::size_t>(m);
@@ -115,57 +158,19 @@ void SensorModel::simulate_columns(uint64_t k, int m_begin, int m_end, ouster::R
     if (format_.encoder_count.present()) f.encoder_count[um] = static_cast<uint64_t>(m) * 90112u / static_cast<uint64_t>(W);
     if (!sensor_->in_column_window(m)) continue;  // the sensor sends these with status 0, zeros
     f.status[um] = valid_status;
+    // Every column from the pose at its own firing time: this is the motion distortion.
     const Eigen::Isometry3d T_ws =
         T_world_sensor(options_.motion_during_sweep ? f.timestamp_ns[um] : column_timestamp_ns(k, 0));
     for (int i = 0; i < H; ++i) {
+      const BeamResult b = measure_beam(k, m, i, T_ws, scratch);
       const std::size_t px = static_cast<std::size_t>(i) * static_cast<std::size_t>(W) + um;
-      const uint64_t key = hash_keys({seed_, k, um, static_cast<uint64_t>(i)});
-      KeyedRng rng(key ^ 0x9E37);
-      KeyedRng* noise = options_.noise ? &rng : nullptr;
-      const double dark = options_.noise ? dark_count_photons_[i] : 0.0;
-      const Ray ray{T_ws * origin_sensor_m_[px], T_ws.linear() * direction_sensor_[px]};
-
-      // The operator's body is rigid with the sensor: intersect it in the sensor frame.
-      double t_limit = options_.trace_limit_m;
-      SurfaceHit body_hit;
-      bool on_body = false;
-      for (const Primitive& part : operator_body_) {
-        const Ray local{origin_sensor_m_[px], direction_sensor_[px]};
-        if (intersect(part, local, 0.0, t_limit, body_hit)) {
-          t_limit = body_hit.t;
-          on_body = true;
-        }
-      }
-      SurfaceHit hit;
-      const bool on_scene = scene_.intersect(ray, 1e-4, t_limit, hit, scratch);
-      PixelMeasurement pm;
-      float true_range = 0.0f;
-      if (on_scene || on_body) {
-        SurfacePoint point;
-        SurfaceSample surface = kOperatorSurface;
-        if (!on_scene) hit = body_hit;
-        point.position = ray.origin + hit.t * ray.dir;
-        point.normal = on_scene ? hit.normal : Eigen::Vector3d(T_ws.linear() * body_hit.normal);
-        const double range_m = hit.t + beam_offset_m_;
-        const double cos_incidence = std::abs(point.normal.dot(ray.dir));
-        // The pixel's footprint on the surface (area-equivalent: stretched by 1/sqrt(cos)).
-        const double footprint_m = hit.t * pixel_angle_rad_ / std::sqrt(std::max(cos_incidence, 0.05));
-        if (on_scene) surface = scene_.shade(ray, hit, footprint_m);
-        double ambient = ambient_photons(scene_, point, surface, scratch);
-        if (on_scene) ambient = pixel_ambient(ambient, ray, T_ws.linear().col(2), key, scratch);
-        pm = measure_surface(range_m, cos_incidence, surface, ambient, dark, rp, noise);
-        true_range = static_cast<float>(range_m);
-      } else {
-        const double sky = pixel_ambient(sky_photons(scene_.illumination, ray.dir), ray, T_ws.linear().col(2), key, scratch);
-        pm = measure_no_surface(sky, dark, rp, noise);
-      }
-      f.range_mm[px] = pm.range_mm;
-      if (!f.signal.empty()) f.signal[px] = pm.signal;
-      if (!f.reflectivity.empty()) f.reflectivity[px] = pm.reflectivity;
-      if (!f.near_ir.empty()) f.near_ir[px] = pm.near_ir;
+      f.range_mm[px] = b.pixel.range_mm;
+      if (!f.signal.empty()) f.signal[px] = b.pixel.signal;
+      if (!f.reflectivity.empty()) f.reflectivity[px] = b.pixel.reflectivity;
+      if (!f.near_ir.empty()) f.near_ir[px] = b.pixel.near_ir;
       if (truth) {
-        truth->range_m[px] = true_range;
-        truth->operator_hit[px] = on_body && !on_scene ? 1 : 0;
+        truth->range_m[px] = b.true_range_m;
+        truth->operator_hit[px] = b.on_operator ? 1 : 0;
       }
     }
   }

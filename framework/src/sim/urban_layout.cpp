@@ -78,15 +78,4 @@ std::vector<Eigen::Vector2d> loop_route() {
   return {{-x, -y}, {x, -y}, {x, y}, {-x, y}};
 }
 
-double distance_to_route(const std::vector<Eigen::Vector2d>& route, const Eigen::Vector2d& p) {
-  double best = 1e300;
-  for (std::size_t i = 0; i < route.size(); ++i) {
-    const Eigen::Vector2d a = route[i], b = route[(i + 1) % route.size()];
-    const Eigen::Vector2d ab = b - a;
-    const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
-    best = std::min(best, (a + t * ab - p).norm());
-  }
-  return best;
-}
-
 }  // namespace lvo::sim::urban

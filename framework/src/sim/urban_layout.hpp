@@ -31,7 +31,5 @@ double road_paint(double x, double y, double footprint_m);
 /// The routes of the scene (closed polylines).
 std::vector<Eigen::Vector2d> walk_route();
 std::vector<Eigen::Vector2d> loop_route();
-/// Distance from p to the nearest segment of a closed polyline (keeps objects off the routes).
-double distance_to_route(const std::vector<Eigen::Vector2d>& route, const Eigen::Vector2d& p);
 
 }  // namespace lvo::sim::urban

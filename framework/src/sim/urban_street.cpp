@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "lvo/sim/random.hpp"
+#include "lvo/sim/rounded_path.hpp"
 #include "lvo/sim/scene_objects.hpp"
 #include "urban_layout.hpp"
 
@@ -17,7 +18,7 @@ using Eigen::Vector3d;
 struct Routes {
   std::vector<Vector2d> walk = walk_route(), loop = loop_route();
   bool clear(const Vector2d& p, double margin) const {
-    return distance_to_route(walk, p) > margin && distance_to_route(loop, p) > margin;
+    return distance_to_polyline(walk, p) > margin && distance_to_polyline(loop, p) > margin;
   }
 };
 

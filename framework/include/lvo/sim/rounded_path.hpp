@@ -7,6 +7,10 @@
 
 namespace lvo::sim {
 
+/// Distance from p to the nearest segment of a polyline (closed: the last point connects to
+/// the first). Scene builders keep their objects off the routes with it.
+double distance_to_polyline(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& p, bool closed = true);
+
 class RoundedPath {
  public:
   /// At least two distinct waypoints. closed: the last waypoint connects back to the first.

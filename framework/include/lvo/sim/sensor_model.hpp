@@ -73,7 +73,14 @@ class SensorModel {
   const SensorModelOptions& options() const { return options_; }
 
  private:
+  struct BeamResult {
+    PixelMeasurement pixel;
+    float true_range_m = 0;    ///< noise-free range of what the beam met (0: nothing)
+    bool on_operator = false;  ///< it met the operator's body
+  };
   void simulate_columns(uint64_t k, int m_begin, int m_end, ouster::RawFrame& frame, FrameTruth* truth) const;
+  /// Beam i of column m of scan k fired from T_ws: ray cast, shading, the pixel's fields.
+  BeamResult measure_beam(uint64_t k, int m, int i, const Eigen::Isometry3d& T_ws, RayScratch& scratch) const;
   /// Near-IR photons along a ray from the sensor: the surface it meets, or the sky.
   double ambient_along(const Ray& ray, RayScratch& scratch) const;
   /// Mean near-IR over the pixel: `first` (the beam's own) plus ambient_rays - 1 rays jittered
