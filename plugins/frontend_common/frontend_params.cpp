@@ -100,8 +100,9 @@ std::vector<ParamSpec> klt_param_specs() {
   s.push_back(ParamSpec::Int("win_size_px", 21, 5, 101, "px", "Lucas-Kanade window edge at each pyramid level."));
   s.push_back(ParamSpec::Int("pyramid_levels", 3, 0, 6, "",
                              "Pyramid levels above full resolution; each doubles the motion LK can follow."));
-  s.push_back(ParamSpec::Int("predicted_pyramid_levels", 1, 0, 6, "",
-                             "Pyramid levels when the host predicts the motion (LK starts at the predicted position)."));
+  s.push_back(ParamSpec::Int("predicted_pyramid_levels", 0, 0, 6, "",
+                             "Pyramid levels when the host predicts the motion (LK starts at the predicted position); "
+                             "if most tracks are lost, they are tracked again with pyramid_levels."));
   s.push_back(ParamSpec::Int("max_iterations", 30, 1, 1000, "", "Lucas-Kanade iterations per pyramid level."));
   s.push_back(ParamSpec::Double("fb_max_error_px", 0.5, 0.01, 10.0, "px",
                                 "Forward-backward check: tracking cur -> prev must return within this distance."));

@@ -66,7 +66,7 @@ void KltTracker::reset() {
   cached_pyramid_.reset();
   matches_.clear();
   next_id_ = 0;
-  num_prev_ = detections_run_ = 0;
+  num_prev_ = detections_run_ = full_pyramid_retries_ = 0;
 }
 
 // LK can follow a point about half a window per level, doubling per level: the seam band must
@@ -108,11 +108,24 @@ const std::vector<PixelMatch>& KltTracker::match(const FrameImage& prev, const F
 
   std::optional<Pyramid> cur_slot = prev.id == cur.id ? prev_slot : std::nullopt;
   const Pyramid& cur_pyr = pyramid_of(cur, cur_slot, levels);
+  const std::vector<Track> before = levels < config_.pyramid_levels ? tracks_ : std::vector<Track>{};
   track_into(cur, prev_pyr, cur_pyr, prediction, levels);
+  // A prediction far off (a sudden change of motion) loses most tracks on the few predicted
+  // levels: track again with the whole pyramid, from the prediction, before giving them up.
+  if (levels < config_.pyramid_levels && 2 * tracks_.size() < before.size()) {
+    tracks_ = before;
+    matches_.clear();
+    const Pyramid& prev_full = pyramid_of(prev, prev_slot, config_.pyramid_levels);
+    if (prev.id == cur.id) cur_slot = prev_slot;
+    const Pyramid& cur_full = pyramid_of(cur, cur_slot, config_.pyramid_levels);
+    track_into(cur, prev_full, cur_full, prediction, config_.pyramid_levels);
+    ++full_pyramid_retries_;
+  }
+  const Pyramid& cur_pyr_final = *cur_slot;
   drop_crowded_tracks(cur.image.cols, cur.image.rows);
   if (static_cast<int>(tracks_.size()) < config_.min_tracks || tracks_.empty()) {
     const auto t0 = std::chrono::steady_clock::now();
-    top_up(cur, cur_pyr.padded);
+    top_up(cur, cur_pyr_final.padded);
     detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
 

@@ -24,7 +24,8 @@ struct KltConfig {
   int pyramid_levels = 3;         ///< LK pyramid levels above the full image
   /// Levels when the host predicts the motion: LK then starts at each track's predicted
   /// position, so the pyramid only has to cover the prediction's error, not the whole motion.
-  int predicted_pyramid_levels = 1;
+  /// If fewer than half the tracks survive, they are tracked again with pyramid_levels.
+  int predicted_pyramid_levels = 0;
   int max_iterations = 30;        ///< LK iterations per level
   double fb_max_error_px = 0.5;   ///< forward-backward round trip must return within this distance
   double min_distance_px = 8.0;   ///< new corners keep this distance from each other and from tracks
@@ -53,6 +54,8 @@ class KltTracker {
   size_t num_features_prev() const { return num_prev_; }
   size_t num_features_cur() const { return tracks_.size(); }
   size_t detections_run() const { return detections_run_; }  ///< corner detections since construction/reset
+  /// Calls whose predicted-level tracking lost most tracks and was redone on the whole pyramid.
+  size_t full_pyramid_retries() const { return full_pyramid_retries_; }
   /// Milliseconds the last match() spent on per-frame image work: pyramids and new corners.
   double detect_ms() const { return detect_ms_; }
 
@@ -79,7 +82,7 @@ class KltTracker {
   std::optional<Pyramid> cached_pyramid_;  // of the last cur: next call's prev
   std::vector<PixelMatch> matches_;
   uint64_t next_id_ = 0;
-  size_t num_prev_ = 0, detections_run_ = 0;
+  size_t num_prev_ = 0, detections_run_ = 0, full_pyramid_retries_ = 0;
   double detect_ms_ = 0;
   std::vector<cv::Point2f> p0_, p1_, back_;  // LK buffers, reused
   std::vector<uint8_t> ok_fwd_, ok_bwd_;

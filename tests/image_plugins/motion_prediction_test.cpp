@@ -164,6 +164,20 @@ TEST(KltPrediction, FollowsALargeMotionFromThePredictionWithoutTheCoarseLevels) 
   EXPECT_GT(tracker.detect_ms(), 0.0);
 }
 
+TEST(KltPrediction, AFarOffPredictionFallsBackToTheWholePyramid) {
+  SyntheticScene scene({1024, 128, 5.0, 3});
+  const double k = 30.0;
+  DefaultParams params(klt_param_specs());  // predicted_pyramid_levels 0: LK follows ~10 px from the start
+  KltTracker tracker = make_klt_tracker(params.params());
+  const FrameImage a = make_frame(1, scene.render(0, 0, 1.0, 1)), b = make_frame(2, scene.render(k, 0, 1.0, 2));
+  const lvo_frame_view f = frame_view(1024, 128, nullptr);
+  const lvo_motion_hint h = hint_of(yaw_by_columns(k - 22.0, 1024));  // 22 px short
+  const auto stats = lvo::test::displacement_stats(tracker.match(a, b, MotionPrediction(f, &h)), k, 0, 0.5, 1024);
+  EXPECT_EQ(tracker.full_pyramid_retries(), 1u);
+  EXPECT_GE(stats.total, 200u);
+  EXPECT_GT(stats.fraction(), 0.95) << stats.within << " / " << stats.total;
+}
+
 TEST(CorrespondenceBuffer, PublishesDetectAndMatchMilliseconds) {
   CorrespondenceBuffer buffer;
   lvo_correspondences_2d_out out{};
