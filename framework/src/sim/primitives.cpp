@@ -19,6 +19,7 @@ Primitive make_box(const Vector3d& center, const Vector3d& half_m, const Eigen::
   p.a = center;
   p.b = half_m.cwiseAbs();
   p.R_world_local = R_world_local;
+  p.axis_aligned = R_world_local.isIdentity(0.0);
   // World bounds of a rotated box: |R| times the half extents.
   const Vector3d extent = R_world_local.cwiseAbs() * p.b;
   p.bounds.extend(center - extent);
@@ -73,8 +74,8 @@ Primitive make_triangle(const Vector3d& p0, const Vector3d& p1, const Vector3d& 
 namespace {
 
 bool intersect_box(const Primitive& p, const Ray& ray, double t_min, double t_max, SurfaceHit& hit) {
-  const Vector3d o = p.R_world_local.transpose() * (ray.origin - p.a);
-  const Vector3d d = p.R_world_local.transpose() * ray.dir;
+  const Vector3d o = p.axis_aligned ? Vector3d(ray.origin - p.a) : Vector3d(p.R_world_local.transpose() * (ray.origin - p.a));
+  const Vector3d d = p.axis_aligned ? ray.dir : Vector3d(p.R_world_local.transpose() * ray.dir);
   double t_near = -1e300, t_far = 1e300;
   int axis_near = 0, axis_far = 0;
   for (int k = 0; k < 3; ++k) {
@@ -108,7 +109,7 @@ bool intersect_box(const Primitive& p, const Ray& ray, double t_min, double t_ma
   n_local[axis] = d[axis] > 0 ? -1.0 : 1.0;
   const Vector3d q = o + t * d + p.b;  // from the box's min corner
   hit.t = t;
-  hit.normal = p.R_world_local * n_local;
+  hit.normal = p.axis_aligned ? n_local : Vector3d(p.R_world_local * n_local);
   hit.face = 2 * axis + (n_local[axis] > 0 ? 1 : 0);
   hit.uv = axis == 0 ? Eigen::Vector2d(q.y(), q.z()) : axis == 1 ? Eigen::Vector2d(q.x(), q.z()) : Eigen::Vector2d(q.x(), q.y());
   hit.material = p.material;

@@ -37,6 +37,7 @@ struct Primitive {
   float mean_free_path_m = 0.0f;
   Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero(), c = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R_world_local = Eigen::Matrix3d::Identity();  ///< boxes only
+  bool axis_aligned = true;  ///< boxes: R_world_local is the identity (most walls): skip rotating rays
   Aabb bounds;
 };
 
