@@ -188,7 +188,8 @@ SimSummary write_simulated_recording(const SensorModel& model, uint64_t scans, c
   GroundTruthWriter gt(s.files);
   const ouster::PacketIdentity identity{sensor.initialization_id, serial_number(sensor.prod_sn), 1};
   const int cpp = sensor.columns_per_packet;
-  const auto port = static_cast<uint16_t>(sensor.udp_port_lidar);
+  // Port 0 in metadata means "not recorded"; the packets still need a port.
+  const auto port = static_cast<uint16_t>(sensor.udp_port_lidar != 0 ? sensor.udp_port_lidar : 7502);
   const uint64_t t0_ns = model.options().start_timestamp_ns;
   uint64_t returns = 0, pixels = 0;
   for (uint64_t k = 0; k < scans; ++k) {
