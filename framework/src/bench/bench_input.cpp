@@ -99,11 +99,15 @@ PreloadedInput preload(const std::string& input_path, const SourceOptions& sourc
   const bool pcap = is_pcap(input_path);
   PreloadedInput in = pcap ? preload_pcap(input_path, source, max_scans) : preload_source(input_path, source, max_scans);
   if (in.scans.empty()) throw InputError(input_path + ": no complete scan in the input");
-  // A short recording gives too few decode samples, and the first decode of a process is cold
-  // (fresh pages, cold caches): decode it again, untimed reading aside, until there are enough.
-  while (pcap && in.decode_ms.size() < kMinDecodeSamples) {
-    const PreloadedInput again = preload_pcap(input_path, source, max_scans, false);
-    in.decode_ms.insert(in.decode_ms.end(), again.decode_ms.begin(), again.decode_ms.end());
+  if (pcap) {
+    // Decode is timed in passes that do not keep their scans, so a scan's buffers are reused as
+    // in a run (keeping them all would charge every decode with fresh pages), until there are
+    // enough samples (a short recording is decoded several times).
+    in.decode_ms.clear();
+    while (in.decode_ms.size() < kMinDecodeSamples) {
+      const PreloadedInput again = preload_pcap(input_path, source, max_scans, false);
+      in.decode_ms.insert(in.decode_ms.end(), again.decode_ms.begin(), again.decode_ms.end());
+    }
   }
   return in;
 }

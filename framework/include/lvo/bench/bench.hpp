@@ -70,8 +70,8 @@ std::string bench_json(const BenchResult& r);
 std::string bench_text(const BenchResult& r);
 
 /// Scans of a pcap decoded up front; decode_ms has one packet decode + destagger + XYZ time per
-/// decoded scan (reading the file is not in it). Recordings with fewer than 30 scans are
-/// decoded again (scans not kept) until there are 30 samples.
+/// decoded scan (reading the file is not in it), from extra decode passes that do not keep
+/// their scans (buffers reused as in a run), at least 30 samples.
 struct PreloadedInput {
   std::vector<std::shared_ptr<const LidarScan>> scans;
   std::vector<double> decode_ms;
