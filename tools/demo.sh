@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The README's first command: install what is missing, build, and run the default pipeline on
-# the real 3-scan OS-1-128 recording from the Ouster SDK samples (../shared/data or $LVO_DATA_DIR).
+# The README's first command: install what is missing, build, and run `lvo demo`: simulate (once,
+# cached in out/demo) an urban walk recorded as a real Ouster pcap with exact ground truth, run
+# configs/default.yaml on it, evaluate it and print the headline errors and speed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/build.sh
