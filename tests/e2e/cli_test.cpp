@@ -106,3 +106,21 @@ TEST(Cli, RunOnTheRealThreeScanRecordingWritesThreePoses) {
   EXPECT_LE(vertices, 50000);
   EXPECT_FALSE(fs::exists(out / "map.ply.tmp"));
 }
+
+TEST(Cli, TwoThreadsWriteTheSameTrajectoryAsOne) {
+  LVO_REQUIRE_OUSTER_DATA(data);
+  lvo::test::TempDir dir;
+  std::string tum[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    fs::path out = dir.path() / "threads_";
+    out += std::to_string(threads);
+    const auto r = run_lvo({"run", "-c", config("orb_ambient.yaml"), "-i", (data / "pcaps/OS-1-128_v2.3.0_1024x10_lb_n3.pcap").string(),
+                            "-m", (data / "pcaps/OS-1-128_v2.3.0_1024x10.json").string(), "-o", out.string(), "--threads",
+                            std::to_string(threads)});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    tum[threads - 1] = lvo::test::read_text((out / "trajectory.tum").string());
+  }
+  EXPECT_FALSE(tum[0].empty());
+  EXPECT_EQ(tum[0], tum[1]);
+  EXPECT_EQ(run_lvo({"run", "-c", config("orb_ambient.yaml"), "-i", "x.pcap", "-o", "o", "--threads", "3"}).exit_code, 2);
+}

@@ -31,6 +31,7 @@ const std::vector<OptionSpec>& run_options() {
       {"map", 0, true, "also write a voxel map of all scans at the estimated poses (binary PLY)", "PLY"},
       {"map-voxel", 0, true, "map voxel edge in metres (default 0.1; grows to stay within --map-max-points)", "M"},
       {"map-max-points", 0, true, "memory bound of the map (default 2000000)", "N"},
+      {"threads", 0, true, "1 (default) or 2: decode + projection of the next scan overlap the current one (same results)", "T"},
       {"no-progress", 0, false, "never draw the progress line", ""},
       {"help", 'h', false, "this help", ""},
   };
@@ -62,6 +63,8 @@ int cmd_run(const std::vector<std::string>& argv) {
   options.source.live_idle_timeout_s = args.get_double("idle-timeout", 0.0);
   options.max_scans = static_cast<uint64_t>(std::max(0LL, args.get_int("max-scans", 0)));
   options.progress = !args.has("no-progress");
+  options.threads = static_cast<int>(args.get_int("threads", 1));
+  if (options.threads != 1 && options.threads != 2) throw UsageError{"--threads must be 1 or 2"};
   options.map_path = args.get("map").value_or("");
   options.map_voxel_m = args.get_double("map-voxel", 0.1);
   options.map_max_points = static_cast<size_t>(std::max(1LL, args.get_int("map-max-points", 2'000'000)));
