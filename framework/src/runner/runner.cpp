@@ -11,6 +11,7 @@
 #include "lvo/pipeline/pipeline.hpp"
 #include "lvo/runner/odometry.hpp"
 #include "lvo/runner/trajectory_writers.hpp"
+#include "eval/json_writer.hpp"
 #include "runner/progress.hpp"
 
 namespace fs = std::filesystem;
@@ -22,12 +23,20 @@ namespace {
 /// run_summary.json, written to a temporary file and renamed so it is complete or absent.
 void write_summary(const std::string& dir, const PipelineConfig& config, const RunOptions& options, const RunSummary& s) {
   const std::string tmp = dir + "/run_summary.json.tmp";
+  eval::JsonWriter json;  // escapes the paths (a quote or backslash in a file name stays valid JSON)
+  json.begin_object();
+  json.string("config", config.file);
+  json.string("input", options.input_path);
+  json.integer("scans", static_cast<long long>(s.scans));
+  json.integer("steps_ok", static_cast<long long>(s.steps_ok));
+  json.integer("fallbacks", static_cast<long long>(s.fallbacks));
+  json.number("wall_s", s.wall_s);
+  json.number("pipeline_ms_per_scan", s.scans ? s.pipeline_ms_total / s.scans : 0.0);
+  json.end_object();
   {
     std::ofstream out(tmp);
-    const double ms_per_scan = s.scans ? s.pipeline_ms_total / s.scans : 0.0;
-    out << "{\n  \"config\": \"" << config.file << "\",\n  \"input\": \"" << options.input_path << "\",\n"
-        << "  \"scans\": " << s.scans << ",\n  \"steps_ok\": " << s.steps_ok << ",\n  \"fallbacks\": " << s.fallbacks
-        << ",\n  \"wall_s\": " << s.wall_s << ",\n  \"pipeline_ms_per_scan\": " << ms_per_scan << "\n}\n";
+    out << json.text() << "\n";
+    if (!out) throw InputError(tmp + ": write failed");
   }
   fs::rename(tmp, dir + "/run_summary.json");
 }
