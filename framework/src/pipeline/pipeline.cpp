@@ -184,7 +184,8 @@ struct Pipeline::Impl {
     s.produced = true;
   }
 
-  void run_solver(NodeState& s, NodeState& rejector, const LidarScan& prev, const LidarScan& cur, StepResult& r) {
+  void run_solver(NodeState& s, NodeState& rejector, const lvo_motion_hint& hint, const LidarScan& prev,
+                  const LidarScan& cur, StepResult& r) {
     const lvo_scan_view view_prev = make_scan_view(prev), view_cur = make_scan_view(cur);
     lvo_solve_input input{};
     input.struct_size = sizeof(lvo_solve_input);
@@ -195,6 +196,7 @@ struct Pipeline::Impl {
     input.T_prev_cur_init = rejector.has_model ? rejector.T_model : nullptr;
     input.scan_prev = &view_prev;
     input.scan_cur = &view_cur;
+    input.hint = &hint;
     const auto t0 = Clock::now();
     s.solver->solve(input, s.pose);
     r.times.solve_ms += ms_since(t0);
@@ -291,7 +293,7 @@ struct Pipeline::Impl {
               break;
             case NodeKind::Solver: {
               NodeState& rej = state(s.config->inputs.at("inliers").front());
-              if (rej.produced) run_solver(s, rej, *scan_prev, scan, r);
+              if (rej.produced) run_solver(s, rej, hint, *scan_prev, scan, r);
               break;
             }
           }

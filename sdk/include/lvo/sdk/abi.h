@@ -28,7 +28,7 @@ extern "C" {
 /** ABI version this header describes. Bump MINOR for appended fields/functions, MAJOR for any
  *  incompatible change (which should never be needed). */
 #define LVO_ABI_MAJOR 1
-#define LVO_ABI_MINOR 0
+#define LVO_ABI_MINOR 1
 
 /** Name of the one function every plugin library exports (type lvo_plugin_library_fn). */
 #define LVO_PLUGIN_ENTRY_POINT "lvo_plugin_library"
@@ -179,6 +179,8 @@ typedef struct lvo_solve_input {
   const double* T_prev_cur_init; /**< 16 doubles, initial guess (e.g. the rejector's model), or NULL */
   const lvo_scan_view* scan_prev; /**< for solvers that also use the raw scans; may be NULL */
   const lvo_scan_view* scan_cur;  /**< may be NULL */
+  /* ABI 1.1 */
+  const lvo_motion_hint* hint;    /**< the runner's motion prediction for this step, or NULL */
 } lvo_solve_input;
 
 /** Output of a pose solver. */
@@ -252,6 +254,13 @@ typedef struct lvo_frontend_vtable {
    *  frame_id (ORB: descriptors of prev; KLT: tracks that live across many frames). */
   lvo_status (*match)(void* self, const lvo_frame_view* prev, const lvo_frame_view* cur,
                       const lvo_motion_hint* hint, lvo_correspondences_2d_out* out);
+  /* ABI 1.1 (optional: NULL, or absent when base.struct_size does not cover it) */
+  /** Do the per-frame work that needs no other frame (detect, describe, build a pyramid) for
+   *  `frame` ahead of the match() that will use it, so a pipelined host can run it for scan k+1
+   *  on another thread while match() of scan k runs. The host may call prepare() concurrently
+   *  with match() (never with itself, reset() or destroy()); the frame's buffers are valid only
+   *  during the call. The result must be identical to not calling it. */
+  lvo_status (*prepare)(void* self, const lvo_frame_view* frame);
 } lvo_frontend_vtable;
 
 typedef struct lvo_rejector_vtable {

@@ -219,7 +219,7 @@ struct Trampolines {
       static const lvo_projector_vtable vt{base(sizeof(lvo_projector_vtable)), &project};
       return &vt;
     } else if constexpr (std::is_base_of_v<FeatureFrontend, T>) {
-      static const lvo_frontend_vtable vt{base(sizeof(lvo_frontend_vtable)), &match};
+      static const lvo_frontend_vtable vt{base(sizeof(lvo_frontend_vtable)), &match, nullptr};
       return &vt;
     } else if constexpr (std::is_base_of_v<OutlierRejector, T>) {
       static const lvo_rejector_vtable vt{base(sizeof(lvo_rejector_vtable)), &reject};
