@@ -127,6 +127,16 @@ void FrontendInstance::match(const lvo_frame_view& prev, const lvo_frame_view& c
   check(static_cast<const lvo_frontend_vtable*>(vtable())->match(self(), &prev, &cur, hint, &out), "match");
 }
 
+bool FrontendInstance::has_prepare() const {
+  const auto* vt = static_cast<const lvo_frontend_vtable*>(vtable());
+  return LVO_HAS_FIELD(&vt->base, lvo_frontend_vtable, prepare) && vt->prepare != nullptr;
+}
+
+void FrontendInstance::prepare(const lvo_frame_view& frame) {
+  if (!has_prepare()) return;
+  check(static_cast<const lvo_frontend_vtable*>(vtable())->prepare(self(), &frame), "prepare");
+}
+
 void RejectorInstance::reject(const lvo_reject_input& input, lvo_inliers_out& out) {
   out = lvo_inliers_out{};
   out.struct_size = sizeof(lvo_inliers_out);

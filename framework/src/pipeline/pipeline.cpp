@@ -87,6 +87,7 @@ struct ProjectedScan::Data {
   std::shared_ptr<const LidarScan> scan;
   std::vector<ImageFrame> frames;  // one per node; only projector nodes' are filled
   double project_ms = 0;
+  double prepare_ms = 0;  // frontends' prepare() calls (counted as detection)
 };
 
 struct Pipeline::Impl {
@@ -113,9 +114,10 @@ struct Pipeline::Impl {
     }
   }
 
-  NodeState& state(const std::string& name) {
-    for (NodeState& s : nodes)
-      if (s.config->name == name) return s;
+  NodeState& state(const std::string& name) { return nodes[index_of(name)]; }
+  size_t index_of(const std::string& name) const {
+    for (size_t i = 0; i < nodes.size(); ++i)
+      if (nodes[i].config->name == name) return i;
     throw PluginError("internal: node '" + name + "' not found");
   }
 
@@ -243,8 +245,18 @@ struct Pipeline::Impl {
       out.data_->frames[i].assign(image, mask, next_frame_id++, scan->timestamp_ns(), s.config->name, scan->height,
                                   scan->width);
     }
-    out.data_->scan = std::move(scan);
     out.data_->project_ms = ms_since(t0);
+    // Frontends that can (ABI 1.1 prepare) detect on the new image here, so a pipelined runner
+    // overlaps detection of scan k+1 with matching of scan k. The result is identical either way.
+    const auto t_prepare = Clock::now();
+    for (NodeState& s : nodes) {
+      if (!s.frontend || !s.frontend->has_prepare()) continue;
+      const size_t image_node = index_of(s.config->inputs.at("image").front());
+      if (!nodes[image_node].projector) continue;
+      s.frontend->prepare(out.data_->frames[image_node].view(&view));
+    }
+    out.data_->prepare_ms = ms_since(t_prepare);
+    out.data_->scan = std::move(scan);
     return out;
   }
 
@@ -255,6 +267,7 @@ struct Pipeline::Impl {
     StepResult r;
     r.has_step = scan_prev != nullptr;
     r.times.project_ms = in.project_ms;
+    r.times.detect_ms = in.prepare_ms;
     lvo_motion_hint hint{};
     hint.struct_size = sizeof(lvo_motion_hint);
     hint.has_prediction = prediction.has_value();
@@ -311,7 +324,7 @@ struct Pipeline::Impl {
     }
     scan_prev = std::move(in.scan);
     // Projection ran earlier (maybe on another thread): its time is added, not the gap between.
-    r.times.total_ms = in.project_ms + ms_since(t_start);
+    r.times.total_ms = in.project_ms + in.prepare_ms + ms_since(t_start);
     return r;
   }
 };

@@ -72,6 +72,10 @@ class FrontendInstance : public PluginInstance {
   using PluginInstance::PluginInstance;
   void match(const lvo_frame_view& prev, const lvo_frame_view& cur, const lvo_motion_hint* hint,
              lvo_correspondences_2d_out& out);
+  /// True if the plugin has the optional ABI 1.1 prepare() (older plugins do not).
+  bool has_prepare() const;
+  /// Per-frame work ahead of match(); may run on another thread than match(). No-op without it.
+  void prepare(const lvo_frame_view& frame);
 };
 
 class RejectorInstance : public PluginInstance {
