@@ -1,0 +1,120 @@
+#pragma once
+// Dense scan-to-scan refinement: point-to-plane Gauss-Newton with projective data association on
+// the organized range image (no k-d tree), plus the feature correspondences as point-to-point
+// terms so that directions the geometry cannot pin down (a corridor's axis) are held by the image
+// features.
+//
+//   E(T) = sum_i rho_s(n_i . (T p_i - q_i)) + feature_weight * sum_j w_j huber(|T a_j - b_j|)
+//
+// p_i: subsampled pixels of the current scan; q_i, n_i: the previous scan's point nearest to
+// T p_i within a small window around the pixel T p_i projects to, and its image-neighbourhood
+// normal; rho_s: robust kernel whose scale s shrinks over the iterations (coarse-to-fine in the
+// residual, as in KISS-ICP's adaptive threshold); (a_j, b_j): feature inliers (cur, prev).
+// Steps are taken on SE(3) from the left, T <- Exp(xi) T (Gauss-Newton on the linearised
+// residuals); directions whose information is negligible are not updated (solution remapping,
+// Zhang, Kaess & Singh, ICRA 2016), so a degenerate geometry keeps the seed there instead of
+// following noise.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lvo/geometry/rigid_motion.hpp"
+#include "lvo/p2plane/beam_model.hpp"
+#include "lvo/p2plane/dense_samples.hpp"
+#include "lvo/p2plane/organized_cloud.hpp"
+#include "lvo/p2plane/plane_normals.hpp"
+
+namespace lvo::p2plane {
+
+enum class DenseKernel { geman_mcclure, huber };
+
+struct SolverOptions {
+  SampleOptions samples;
+  NormalOptions normals;
+  int window_rows = 1;  ///< association window: +-rows around the projected pixel
+  int window_cols = 2;  ///< +-columns
+  double max_distance_m = 0.5;  ///< associations further apart (3D) are dropped
+  DenseKernel kernel = DenseKernel::geman_mcclure;
+  double kernel_scale_start_m = 0.1;  ///< scale of the first iteration; halves every iteration
+  double kernel_scale_end_m = 0.02;   ///< down to this (about the range noise)
+  int max_iterations = 8;
+  double convergence_translation_m = 1e-5;  ///< stop once a step is smaller than both (at the end scale)
+  double convergence_rotation_rad = 2e-6;
+  std::size_t min_associations = 300;  ///< fewer dense residuals: the dense part fails
+  double feature_weight = 1.0;          ///< weight of one feature pair relative to one dense residual
+  double feature_kernel_scale_m = 0.05; ///< Huber scale of the feature residual norm
+  bool use_feature_weights = true;      ///< multiply by the correspondences' weight field
+  /// Eigen-directions of the (lever-arm scaled) normal matrix with less than this fraction of
+  /// the largest eigenvalue are not updated (degenerate).
+  double degenerate_eigenvalue_ratio = 1e-3;
+  double max_correction_m = 0.5;    ///< the dense result may move this far from the seed ...
+  double max_correction_rad = 0.087;  ///< ... and turn this much, or it is not trusted
+};
+
+/// Feature correspondences (PointPairs: p_prev = T p_cur) and the subset to use.
+struct FeatureTerms {
+  geometry::PointPairs pairs;
+  geometry::IndexSpan indices;
+};
+
+struct DenseResult {
+  geometry::RigidMotion T_prev_cur;  ///< the refined motion, or the seed when !dense_ok
+  bool dense_ok = false;
+  std::string failure;               ///< why the dense part was not used (dense_ok false)
+  int iterations = 0;
+  std::size_t associations = 0;      ///< dense residuals within 3 end scales at the last iteration
+  std::size_t features_used = 0;
+  double rmse_m = 0.0;               ///< point-to-plane RMS of those associations
+  /// Smallest / largest eigenvalue of the combined normal matrix with rotations scaled by the
+  /// RMS sample range (so both blocks are in metres): 0 = some direction is not observed.
+  double condition = 0.0;
+  std::size_t degenerate_directions = 0;  ///< directions not updated at the last iteration
+};
+
+class PointToPlaneSolver {
+ public:
+  explicit PointToPlaneSolver(const SolverOptions& options) : options_(options) {}
+
+  /// Refines `seed`. Never throws on degenerate input: dense_ok = false and T = seed instead.
+  DenseResult solve(const OrganizedCloud& prev, const OrganizedCloud& cur, const FeatureTerms& features,
+                    const geometry::RigidMotion& seed);
+
+  const SolverOptions& options() const { return options_; }
+
+ private:
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+  struct NormalEquations {
+    Matrix6d H = Matrix6d::Zero();  ///< sum w J^T J
+    Vector6d g = Vector6d::Zero();  ///< sum w J^T r
+    double weight_sum = 0.0;
+    std::size_t dense = 0;          ///< dense residuals used
+    std::size_t inliers = 0;        ///< ... within 3 end scales
+    double inlier_sq_sum_m2 = 0.0;
+    std::size_t features = 0;
+  };
+  struct Step {
+    Vector6d xi = Vector6d::Zero();  ///< (omega rad, upsilon m)
+    double condition = 0.0;
+    std::size_t degenerate = 0;
+    bool finite = false;
+  };
+
+  void accumulate_dense(const geometry::RigidMotion& T, double scale_m, NormalEquations& ne);
+  void accumulate_features(const FeatureTerms& features, const geometry::RigidMotion& T, NormalEquations& ne) const;
+  Step solve_step(const NormalEquations& ne) const;
+
+  SolverOptions options_;
+  BeamModel beams_;
+  PlaneNormals normals_;
+  OrganizedCloud prev_;
+  std::vector<Eigen::Vector3d> samples_m_;
+  double lever_arm_m_ = 1.0;  ///< RMS range of the samples: converts rotation to metres
+};
+
+/// Left-multiplies T by Exp(xi), xi = (omega rad, upsilon m): p -> R_d (T p) + upsilon.
+geometry::RigidMotion apply_left_increment(const geometry::RigidMotion& T, const Eigen::Matrix<double, 6, 1>& xi);
+
+}  // namespace lvo::p2plane

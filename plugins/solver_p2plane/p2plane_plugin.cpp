@@ -1,0 +1,235 @@
+// Pose solver "p2plane": the feature estimate (Umeyama on the RANSAC inliers, or the runner's
+// motion hint with `seed: hint`) refined by dense point-to-plane alignment of the two organized
+// scans with projective data association (lvo/p2plane/point_to_plane_solver.hpp), with the
+// feature inliers kept in the cost.
+//
+// Never worse than the seed: when the dense part cannot work (no scans, too few associations, a
+// result far from the seed) the feature solution is returned as umeyama would return it. The two
+// cases are told apart by the pose: dense -> rmse_m is the point-to-plane RMS (mm level),
+// num_used = dense residuals + feature pairs, condition from the combined normal matrix;
+// fallback -> rmse_m is the feature point-to-point RMS, num_used = feature pairs, condition the
+// feature spread's. INSUFFICIENT_DATA only when no seed exists (degenerate features and no
+// usable hint) or when the dense part failed without a feature solution to fall back to.
+//
+// T_prev_cur_init is not used: Umeyama on the inliers is the least-squares optimum of the same
+// pairs RANSAC's model was fitted to.
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lvo/geometry/abi_points.hpp"
+#include "lvo/geometry/umeyama.hpp"
+#include "lvo/p2plane/point_to_plane_solver.hpp"
+#include "lvo/sdk/eigen.hpp"
+#include "lvo/sdk/plugin.hpp"
+
+namespace {
+
+using lvo::sdk::ParamSpec;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
+ public:
+  static constexpr const char* kName = "p2plane";
+  static constexpr const char* kVersion = "1.0.0";
+  static constexpr const char* kDescription =
+      "Feature seed refined by dense point-to-plane Gauss-Newton on the organized range images (projective association, "
+      "robust kernel, feature terms kept in the cost).";
+
+  static std::vector<ParamSpec> parameters() {
+    return {
+        ParamSpec::String("seed", "features", "features|hint",
+                          "Start from Umeyama on the feature inliers, or from the runner's constant-velocity hint "
+                          "(geometry-only demos; the features are then only the fallback)."),
+        ParamSpec::Int("row_stride", 2, 1, 64, "px", "Dense term uses every row_stride-th row of the current scan."),
+        ParamSpec::Int("col_stride", 4, 1, 256, "px", "... and every col_stride-th column; larger is faster, noisier."),
+        ParamSpec::Int("window_rows", 1, 0, 8, "px",
+                       "Association window: +-rows searched around the projected pixel for the nearest point."),
+        ParamSpec::Int("window_cols", 2, 0, 16, "px", "Association window: +-columns."),
+        ParamSpec::Double("min_range_m", 1.0, 0.0, 1000.0, "m",
+                          "Nearer current-scan pixels are skipped (a handheld sensor's operator moves with it)."),
+        ParamSpec::Double("max_range_m", 150.0, 0.1, 10000.0, "m", "Further current-scan pixels are skipped."),
+        ParamSpec::Double("max_distance_m", 0.5, 1e-3, 100.0, "m",
+                          "Associations whose points are further apart are dropped; above the seed's error."),
+        ParamSpec::String("robust_kernel", "geman_mcclure", "geman_mcclure|huber", "Kernel of the point-to-plane residuals."),
+        ParamSpec::Double("kernel_scale_start_m", 0.1, 1e-4, 10.0, "m",
+                          "Kernel scale of the first iteration, halved every iteration; about the seed's error."),
+        ParamSpec::Double("kernel_scale_end_m", 0.02, 1e-4, 10.0, "m",
+                          "Final kernel scale; about the range noise (also the inlier gate of rmse_m / 3)."),
+        ParamSpec::Int("max_iterations", 8, 1, 100, "", "Gauss-Newton iterations at most (association redone each)."),
+        ParamSpec::Double("convergence_translation_m", 1e-5, 0.0, 1.0, "m",
+                          "Stop once a step translates less than this and rotates less than convergence_rotation_deg."),
+        ParamSpec::Double("convergence_rotation_deg", 1e-4, 0.0, 10.0, "deg", "See convergence_translation_m."),
+        ParamSpec::Int("min_associations", 300, 6, 100000000, "",
+                       "Fewer dense residuals: the feature solution is returned instead."),
+        ParamSpec::Int("normal_step_px", 1, 1, 8, "px",
+                       "Neighbour distance of the image-neighbourhood normals (larger: smoother, blurs edges)."),
+        ParamSpec::Double("max_depth_jump_fraction", 0.1, 0.0, 10.0, "",
+                          "Neighbouring ranges differing by more than this fraction are a depth edge (no normal, no sample)."),
+        ParamSpec::Double("plane_tolerance_m", 0.02, 0.0, 10.0, "m",
+                          "A normal's neighbours must lie this close to its plane (plus plane_tolerance_fraction)."),
+        ParamSpec::Double("plane_tolerance_fraction", 0.15, 0.0, 10.0, "",
+                          "... plus this fraction of their distance; rejects corners and clutter."),
+        ParamSpec::Double("feature_weight", 1.0, 0.0, 1e6, "",
+                          "Weight of one feature pair relative to one dense residual; 0 = point-to-plane alone."),
+        ParamSpec::Double("feature_kernel_scale_m", 0.05, 1e-4, 10.0, "m", "Huber scale of the feature residuals."),
+        ParamSpec::Bool("use_weights", true, "Weight each feature pair by its weight field (lifting confidence)."),
+        ParamSpec::Double("degenerate_eigenvalue_ratio", 1e-3, 0.0, 1.0, "",
+                          "Directions with less information than this fraction of the best one keep the seed."),
+        ParamSpec::Double("max_correction_m", 0.5, 0.0, 100.0, "m",
+                          "A dense result further from the seed is not trusted (feature solution instead)."),
+        ParamSpec::Double("max_correction_deg", 5.0, 0.0, 180.0, "deg", "... or turned more than this."),
+        ParamSpec::Int("min_correspondences", 6, 3, 1000000, "",
+                       "Feature seed: fewer usable pairs is no seed (as umeyama)."),
+        ParamSpec::Double("min_condition", 1e-3, 0.0, 1.0, "",
+                          "Feature seed: smallest accepted spread condition (l0+l1)/(l1+l2) (as umeyama)."),
+        ParamSpec::Double("min_relative_spread", 0.02, 0.0, 10.0, "",
+                          "Feature seed: smallest accepted lever arm / RMS range (as umeyama)."),
+    };
+  }
+
+  explicit PointToPlaneSolverPlugin(const lvo::sdk::Params& params)
+      : seed_from_hint_(params.get_string("seed") == "hint"),
+        use_weights_(params.get_bool("use_weights")),
+        limits_(limits_from(params)),
+        solver_(options_from(params)) {}
+
+  void solve(const lvo_solve_input& input, lvo_pose_out& out) override {
+    check_input(input);
+    const lvo::geometry::PointPairs pairs = points_.assign(input.correspondences, input.count);
+    select_usable(input, pairs);
+    const lvo::geometry::UmeyamaFit fit = lvo::geometry::fit_umeyama(pairs, subset_, use_weights_);
+    const std::optional<std::string> feature_problem = lvo::geometry::degeneracy_reason(fit, limits_);
+    const std::optional<lvo::geometry::RigidMotion> hint = usable_hint(input);
+
+    lvo::geometry::RigidMotion seed;
+    if (seed_from_hint_ && hint) seed = *hint;
+    else if (!feature_problem) seed = fit.T_prev_cur;
+    else throw lvo::sdk::InsufficientData("p2plane: no seed: " + *feature_problem);
+
+    const lvo::p2plane::DenseResult dense =
+        solver_.solve(cloud_of(input.scan_prev), cloud_of(input.scan_cur), {pairs, subset_}, seed);
+    if (dense.dense_ok) {
+      lvo::sdk::to_array(dense.T_prev_cur.matrix(), out.T_prev_cur);
+      out.rmse_m = dense.rmse_m;
+      out.condition = dense.condition;
+      out.num_used = dense.associations + dense.features_used;
+      return;
+    }
+    if (feature_problem)
+      throw lvo::sdk::InsufficientData("p2plane: dense alignment failed (" + dense.failure + ") and no feature solution (" +
+                                       *feature_problem + ")");
+    lvo::sdk::to_array(fit.T_prev_cur.matrix(), out.T_prev_cur);
+    out.rmse_m = lvo::geometry::rmse_m(pairs, subset_, fit.T_prev_cur);
+    out.condition = fit.spread.shape_condition;
+    out.num_used = fit.num_used;
+  }
+
+ private:
+  static lvo::geometry::DegeneracyLimits limits_from(const lvo::sdk::Params& params) {
+    lvo::geometry::DegeneracyLimits l;
+    l.min_correspondences = static_cast<std::size_t>(params.get_int("min_correspondences"));
+    l.min_shape_condition = params.get_double("min_condition");
+    l.min_relative_spread = params.get_double("min_relative_spread");
+    return l;
+  }
+
+  static lvo::p2plane::SolverOptions options_from(const lvo::sdk::Params& params) {
+    lvo::p2plane::SolverOptions o;
+    o.samples.row_stride = static_cast<int>(params.get_int("row_stride"));
+    o.samples.col_stride = static_cast<int>(params.get_int("col_stride"));
+    o.samples.min_range_m = params.get_double("min_range_m");
+    o.samples.max_range_m = params.get_double("max_range_m");
+    o.samples.max_depth_jump_fraction = params.get_double("max_depth_jump_fraction");
+    o.normals.step_px = static_cast<int>(params.get_int("normal_step_px"));
+    o.normals.max_depth_jump_fraction = params.get_double("max_depth_jump_fraction");
+    o.normals.plane_tolerance_m = params.get_double("plane_tolerance_m");
+    o.normals.plane_tolerance_fraction = params.get_double("plane_tolerance_fraction");
+    o.window_rows = static_cast<int>(params.get_int("window_rows"));
+    o.window_cols = static_cast<int>(params.get_int("window_cols"));
+    o.max_distance_m = params.get_double("max_distance_m");
+    const std::string kernel = params.get_string("robust_kernel");
+    if (kernel == "geman_mcclure") o.kernel = lvo::p2plane::DenseKernel::geman_mcclure;
+    else if (kernel == "huber") o.kernel = lvo::p2plane::DenseKernel::huber;
+    else throw lvo::sdk::BadParameter("p2plane: unknown robust_kernel '" + kernel + "'");
+    o.kernel_scale_start_m = params.get_double("kernel_scale_start_m");
+    o.kernel_scale_end_m = params.get_double("kernel_scale_end_m");
+    if (o.kernel_scale_end_m > o.kernel_scale_start_m)
+      throw lvo::sdk::BadParameter("p2plane: kernel_scale_end_m must not exceed kernel_scale_start_m");
+    o.max_iterations = static_cast<int>(params.get_int("max_iterations"));
+    o.convergence_translation_m = params.get_double("convergence_translation_m");
+    o.convergence_rotation_rad = params.get_double("convergence_rotation_deg") * kDegToRad;
+    o.min_associations = static_cast<std::size_t>(params.get_int("min_associations"));
+    o.feature_weight = params.get_double("feature_weight");
+    o.feature_kernel_scale_m = params.get_double("feature_kernel_scale_m");
+    o.use_feature_weights = params.get_bool("use_weights");
+    o.degenerate_eigenvalue_ratio = params.get_double("degenerate_eigenvalue_ratio");
+    o.max_correction_m = params.get_double("max_correction_m");
+    o.max_correction_rad = params.get_double("max_correction_deg") * kDegToRad;
+    return o;
+  }
+
+  static void check_input(const lvo_solve_input& input) {
+    if (input.count > 0 && input.correspondences == nullptr)
+      throw lvo::sdk::InvalidInput("p2plane: correspondences is NULL with count > 0");
+    if (input.count > std::numeric_limits<uint32_t>::max())
+      throw lvo::sdk::InvalidInput("p2plane: more correspondences than 32-bit indices can address");
+    if (input.indices == nullptr) return;
+    for (uint64_t k = 0; k < input.index_count; ++k)
+      if (input.indices[k] >= input.count)
+        throw lvo::sdk::InvalidInput("p2plane: index " + std::to_string(input.indices[k]) + " >= count " +
+                                     std::to_string(input.count));
+  }
+
+  /// input.indices (or all), minus pairs with non-finite coordinates or, when weighting, a
+  /// non-finite or non-positive weight (as umeyama).
+  void select_usable(const lvo_solve_input& input, const lvo::geometry::PointPairs& pairs) {
+    subset_.clear();
+    const uint64_t n = input.indices ? input.index_count : input.count;
+    subset_.reserve(n);
+    for (uint64_t k = 0; k < n; ++k) {
+      const uint32_t i = input.indices ? input.indices[k] : static_cast<uint32_t>(k);
+      if (!pairs.p_prev_m[i].allFinite() || !pairs.p_cur_m[i].allFinite()) continue;
+      if (use_weights_ && !(std::isfinite(pairs.weight[i]) && pairs.weight[i] > 0.0)) continue;
+      subset_.push_back(i);
+    }
+  }
+
+  /// The runner's prediction (ABI 1.1 field; older hosts do not have it), if finite.
+  static std::optional<lvo::geometry::RigidMotion> usable_hint(const lvo_solve_input& input) {
+    if (!LVO_HAS_FIELD(&input, lvo_solve_input, hint) || input.hint == nullptr) return std::nullopt;
+    const lvo_motion_hint& h = *input.hint;
+    if (!LVO_HAS_FIELD(&h, lvo_motion_hint, T_prev_cur) || h.has_prediction == 0) return std::nullopt;
+    const Eigen::Matrix4d T = lvo::sdk::to_matrix(h.T_prev_cur);
+    if (!T.allFinite()) return std::nullopt;
+    return lvo::geometry::RigidMotion::from_matrix(T);
+  }
+
+  /// The organized view of a scan, or an unusable one (null, empty, missing xyz/valid).
+  static lvo::p2plane::OrganizedCloud cloud_of(const lvo_scan_view* scan) {
+    lvo::p2plane::OrganizedCloud c;
+    if (scan == nullptr || !LVO_HAS_FIELD(scan, lvo_scan_view, valid)) return c;
+    if (scan->height <= 0 || scan->width <= 0 || !scan->xyz_m || !scan->valid) return c;
+    c.height = scan->height;
+    c.width = scan->width;
+    c.xyz_m = scan->xyz_m;
+    c.range_m = scan->range_m;
+    c.valid = scan->valid;
+    return c;
+  }
+
+  bool seed_from_hint_;
+  bool use_weights_;
+  lvo::geometry::DegeneracyLimits limits_;
+  lvo::p2plane::PointToPlaneSolver solver_;
+  lvo::geometry::AbiPointBuffer points_;
+  std::vector<uint32_t> subset_;
+};
+
+}  // namespace
+
+LVO_PLUGIN_LIBRARY("solver_p2plane", lvo::sdk::describe<PointToPlaneSolverPlugin>())
