@@ -23,6 +23,7 @@ class BriskFrontend final : public lvo::sdk::FeatureFrontend {
              lvo_correspondences_2d_out& out) override {
     run_frontend(impl_, buffer_, prev, cur, hint, out);
   }
+  void prepare(const lvo_frame_view& frame) override { impl_.prepare(to_frame_image(frame)); }
   void reset() override { impl_.reset(); }
 
  private:

@@ -25,7 +25,7 @@ constexpr int kRefineLevels = 0;
 // to scale^l pixels, so a match's displacement can be off by more than a pixel. One Lucas-Kanade
 // solve per match, started at the matched position, moves cur to where prev's patch really is
 // (sub-pixel). Matches LK cannot confirm nearby keep their detected positions. The pyramids
-// (with derivatives) are built once per frame and reused when cur becomes prev.
+// (with derivatives) are built once per frame, with its features.
 void refine_matches(const PaddedFrame& prev, const std::vector<cv::Mat>& prev_pyr, const PaddedFrame& cur,
                     const std::vector<cv::Mat>& cur_pyr, const cv::Mat& cur_mask, std::vector<PixelMatch>& matches) {
   if (matches.empty()) return;
@@ -50,7 +50,7 @@ void refine_matches(const PaddedFrame& prev, const std::vector<cv::Mat>& prev_py
 }
 
 void build_lk_pyramid(const cv::Mat& image, std::vector<cv::Mat>& pyramid) {
-  if (!pyramid.empty() || image.empty()) return;
+  if (image.empty()) return;
   cv::buildOpticalFlowPyramid(image, pyramid, cv::Size(kRefineWindowPx, kRefineWindowPx), kRefineLevels);
 }
 
@@ -67,7 +67,7 @@ DescriptorFrontend::DescriptorFrontend(cv::Ptr<cv::Feature2D> detector, int band
 }
 
 void DescriptorFrontend::reset() {
-  cached_.reset();
+  cache_.clear();
   matches_.clear();
   num_prev_ = num_cur_ = frames_detected_ = 0;
 }
@@ -76,46 +76,38 @@ const std::vector<PixelMatch>& DescriptorFrontend::match(const FrameImage& prev,
                                                          const MotionPrediction& prediction) {
   require_same_size(prev, cur);
   detect_ms_ = 0;
-  described(prev, prev_);
-  if (prev.id == cur.id)
-    cur_ = prev_;
-  else
-    described(cur, cur_);
-  num_prev_ = prev_.features.keypoints.size();
-  num_cur_ = cur_.features.keypoints.size();
-  matches_ = match_features(prev_.features, cur_.features, config_.matching, cur.image.cols, prediction);
-  if (config_.subpixel && !matches_.empty()) {
-    const auto t0 = std::chrono::steady_clock::now();
-    build_lk_pyramid(prev_.padded.image, prev_.lk_pyramid);
-    build_lk_pyramid(cur_.padded.image, cur_.lk_pyramid);
-    detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    refine_matches(prev_.padded, prev_.lk_pyramid, cur_.padded, cur_.lk_pyramid, cur_.mask, matches_);
-  }
-  cached_ = std::move(cur_);  // next call's prev; cur_ is refilled then
+  const Described p = described(prev);
+  const Described c = prev.id == cur.id ? p : described(cur);
+  num_prev_ = p->features.keypoints.size();
+  num_cur_ = c->features.keypoints.size();
+  matches_ = match_features(p->features, c->features, config_.matching, cur.image.cols, prediction);
+  if (config_.subpixel) refine_matches(p->padded, p->lk_pyramid, c->padded, c->lk_pyramid, cur.mask, matches_);
+  cache_.keep(p, c);  // prev stays while it is the keyframe; cur is the next keyframe or prev
   return matches_;
 }
 
-FeatureSet DescriptorFrontend::detect_and_describe(const FrameImage& frame) { return describe(frame).features; }
+void DescriptorFrontend::prepare(const FrameImage& frame) {
+  cache_.prepare(frame, [this](const FrameImage& f) { return describe(f); });
+}
 
-void DescriptorFrontend::described(const FrameImage& frame, DescribedFrame& out) {
-  if (cached_ && cached_->id == frame.id && cached_->padded.width == frame.image.cols &&
-      cached_->padded.height == frame.image.rows) {
-    out = std::move(*cached_);
-    cached_.reset();
-    return;
-  }
+FeatureSet DescriptorFrontend::detect_and_describe(const FrameImage& frame) {
+  return cache_.get(frame, [this](const FrameImage& f) { return describe(f); })->features;
+}
+
+DescriptorFrontend::Described DescriptorFrontend::described(const FrameImage& frame) {
   const auto t0 = std::chrono::steady_clock::now();
-  out = describe(frame);
-  detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  bool computed = false;
+  Described d = cache_.get(frame, [this](const FrameImage& f) { return describe(f); }, &computed);
+  if (computed) detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return d;
 }
 
 DescriptorFrontend::DescribedFrame DescriptorFrontend::describe(const FrameImage& frame) {
   ++frames_detected_;
   DescribedFrame out;
   out.id = frame.id;
-  out.padded.width = frame.image.cols;
-  out.padded.height = frame.image.rows;
-  out.mask = frame.mask;
+  out.width = out.padded.width = frame.image.cols;
+  out.height = out.padded.height = frame.image.rows;
   if (frame.image.empty()) return out;
   const cv::Mat pickable = erode_mask_wrapped(frame.mask, config_.mask_erosion_px);
   if (cv::countNonZero(pickable) == 0) return out;
@@ -140,6 +132,8 @@ DescriptorFrontend::DescribedFrame DescriptorFrontend::describe(const FrameImage
   detector_->compute(padded.image, kept, out.features.descriptors);
   for (cv::KeyPoint& k : kept) k.pt = padded.to_original(k.pt);
   out.features.keypoints = std::move(kept);
+  out.padded.pick_mask.release();  // detection only; the entry may stay cached for many calls
+  if (config_.subpixel) build_lk_pyramid(out.padded.image, out.lk_pyramid);
   return out;
 }
 

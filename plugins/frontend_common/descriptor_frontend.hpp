@@ -1,15 +1,17 @@
 #pragma once
 // The orb / brisk frontend: detect on valid pixels of a wrap-padded image, bucket, describe,
-// match. Per-frame features are cached under frame_id, so in a sequence (f1,f2), (f2,f3), ...
-// each frame is detected once: the previous call's cur is this call's prev.
+// match. Per-frame features live in a FrameCache under frame_id: prepare() fills it ahead of
+// match() (maybe on another thread), and the reference frame stays cached while it is prev, so
+// with keyframes (K,f1), (K,f2), ... and without them (f1,f2), (f2,f3), ... every frame is
+// detected once.
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <vector>
 
 #include <opencv2/features2d.hpp>
 
 #include "descriptor_matching.hpp"
+#include "frame_cache.hpp"
 #include "frame_input.hpp"
 #include "motion_prediction.hpp"
 #include "wrap_padding.hpp"
@@ -37,9 +39,11 @@ class DescriptorFrontend {
 
   /// Correspondences prev -> cur, valid until the next call. With a prediction (and
   /// matching.search_radius_px > 0) each prev feature is compared with the cur features near
-  /// its predicted position only.
+  /// its predicted position only. prev may be any frame (a keyframe, the last cur, another).
   const std::vector<PixelMatch>& match(const FrameImage& prev, const FrameImage& cur,
                                        const MotionPrediction& prediction = {});
+  /// Detects and describes `frame` for a later match(); may run concurrently with match().
+  void prepare(const FrameImage& frame);
   void reset();
 
   /// Features of one frame (detected and described, original-image coordinates).
@@ -47,31 +51,34 @@ class DescriptorFrontend {
 
   size_t num_features_prev() const { return num_prev_; }
   size_t num_features_cur() const { return num_cur_; }
-  /// How many frames went through the detector since construction/reset (cache diagnostics).
+  /// How many frames went through the detector since construction/reset (cache diagnostics;
+  /// read it while no prepare() runs).
   size_t frames_detected() const { return frames_detected_; }
+  /// Frames the cache holds (reference, last cur, prepared ahead).
+  size_t frames_cached() const { return cache_.size(); }
   /// Milliseconds the last match() spent detecting and describing (0 when both frames were cached).
   double detect_ms() const { return detect_ms_; }
 
  private:
   struct DescribedFrame {
     uint64_t id = 0;
+    int width = 0, height = 0;
     FeatureSet features;
-    PaddedFrame padded;  // kept for the sub-pixel refinement of matches
-    cv::Mat mask;        // the frame's usable pixels: refined positions must stay on them
-    std::vector<cv::Mat> lk_pyramid;  // of padded.image, built once per frame for the refinement
+    PaddedFrame padded;               // image kept for the sub-pixel refinement of matches
+    std::vector<cv::Mat> lk_pyramid;  // of padded.image, for the refinement (empty without it)
   };
-  void refine(const DescribedFrame& prev, DescribedFrame& cur);
-  DescribedFrame describe(const FrameImage& frame);
-  void described(const FrameImage& frame, DescribedFrame& out);  // from the cache when frame.id is the last cur
+  using Described = FrameCache<DescribedFrame>::Ptr;
+  Described described(const FrameImage& frame);  // cached, or computed and timed
+  DescribedFrame describe(const FrameImage& frame);  // runs under the cache's compute lock
 
   cv::Ptr<cv::Feature2D> detector_;
   DetectFn detect_;
   int band_px_;
   DescriptorFrontendConfig config_;
-  std::optional<DescribedFrame> cached_;
-  DescribedFrame prev_, cur_;  // of the current call (buffers reused across calls)
+  FrameCache<DescribedFrame> cache_;
   std::vector<PixelMatch> matches_;
-  size_t num_prev_ = 0, num_cur_ = 0, frames_detected_ = 0;
+  size_t num_prev_ = 0, num_cur_ = 0;
+  size_t frames_detected_ = 0;  // written by describe() only (serialized)
   double detect_ms_ = 0;
 };
 

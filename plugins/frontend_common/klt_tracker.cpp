@@ -63,7 +63,9 @@ KltTracker::KltTracker(const KltConfig& config) : config_(config) {
 void KltTracker::reset() {
   tracks_.clear();
   tracks_frame_id_.reset();
-  cached_pyramid_.reset();
+  reference_tracks_.clear();
+  reference_frame_id_.reset();
+  pyramids_.clear();
   matches_.clear();
   next_id_ = 0;
   num_prev_ = detections_run_ = full_pyramid_retries_ = 0;
@@ -73,19 +75,35 @@ void KltTracker::reset() {
 // hold that motion plus the window itself.
 int KltTracker::band_px() const { return (config_.win_size_px / 2 + 1) * (1 << config_.pyramid_levels) + config_.win_size_px; }
 
-const KltTracker::Pyramid& KltTracker::pyramid_of(const FrameImage& frame, std::optional<Pyramid>& slot, int max_level) {
-  if (slot && slot->frame_id == frame.id && slot->padded.width == frame.image.cols &&
-      slot->padded.height == frame.image.rows && slot->max_level >= max_level)
-    return *slot;
-  const auto t0 = std::chrono::steady_clock::now();
+KltTracker::Pyramid KltTracker::build_pyramid(const FrameImage& frame, int max_level) const {
   Pyramid p;
-  p.frame_id = frame.id;
+  p.id = frame.id;
+  p.width = frame.image.cols;
+  p.height = frame.image.rows;
   p.padded = pad_for_wrap(frame.image, frame.mask, band_px(), 0);
+  p.padded.pick_mask.release();  // the pyramid may outlive the call; only the image is tracked on
   const cv::Size win(config_.win_size_px, config_.win_size_px);
+  // Level l does not depend on how many levels are built, so a deeper pyramid tracks the same.
   p.max_level = cv::buildOpticalFlowPyramid(p.padded.image, p.levels, win, max_level);
-  slot = std::move(p);
-  detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  return *slot;
+  return p;
+}
+
+KltTracker::PyramidPtr KltTracker::pyramid_of(const FrameImage& frame, int max_level) {
+  const auto t0 = std::chrono::steady_clock::now();
+  bool built = false;
+  PyramidPtr p = pyramids_.get_if(
+      frame, [&](const Pyramid& c) { return c.max_level >= max_level; },
+      [&](const FrameImage& f) { return build_pyramid(f, max_level); }, &built);
+  if (built) detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return p;
+}
+
+// The whole pyramid: it serves the predicted levels and the full-pyramid retry alike.
+void KltTracker::prepare(const FrameImage& frame) {
+  if (frame.image.empty()) return;
+  pyramids_.prepare(
+      frame, [&](const Pyramid& c) { return c.max_level >= config_.pyramid_levels; },
+      [&](const FrameImage& f) { return build_pyramid(f, config_.pyramid_levels); });
 }
 
 const std::vector<PixelMatch>& KltTracker::match(const FrameImage& prev, const FrameImage& cur,
@@ -99,39 +117,43 @@ const std::vector<PixelMatch>& KltTracker::match(const FrameImage& prev, const F
   }
   const int levels = prediction.available() ? std::min(config_.predicted_pyramid_levels, config_.pyramid_levels)
                                             : config_.pyramid_levels;
-  // The cached pyramid is the last cur; if prev is that frame, it is prev's pyramid now.
-  std::optional<Pyramid> prev_slot = std::move(cached_pyramid_);
-  const Pyramid& prev_pyr = pyramid_of(prev, prev_slot, levels);
-  const bool continues = tracks_frame_id_ && *tracks_frame_id_ == prev.id && tracks_size_ == prev.image.size();
-  if (!continues) start_tracks(prev, prev_pyr.padded);
+  PyramidPtr prev_pyr = pyramid_of(prev, levels);
+  // Which tracks prev has: the last cur's continue; a reference that is prev again (a
+  // keyframe) gives its own once more; any other frame starts afresh.
+  if (tracks_frame_id_ && *tracks_frame_id_ == prev.id && tracks_size_ == prev.image.size()) {
+    reference_tracks_ = tracks_;
+  } else if (!(reference_frame_id_ && *reference_frame_id_ == prev.id && reference_size_ == prev.image.size())) {
+    start_tracks(prev, prev_pyr->padded);
+    reference_tracks_ = tracks_;
+  }
+  reference_frame_id_ = prev.id;
+  reference_size_ = prev.image.size();
+  tracks_ = reference_tracks_;
   num_prev_ = tracks_.size();
 
-  std::optional<Pyramid> cur_slot = prev.id == cur.id ? prev_slot : std::nullopt;
-  const Pyramid& cur_pyr = pyramid_of(cur, cur_slot, levels);
+  PyramidPtr cur_pyr = prev.id == cur.id ? prev_pyr : pyramid_of(cur, levels);
   const std::vector<Track> before = levels < config_.pyramid_levels ? tracks_ : std::vector<Track>{};
-  track_into(cur, prev_pyr, cur_pyr, prediction, levels);
+  track_into(cur, *prev_pyr, *cur_pyr, prediction, levels);
   // A prediction far off (a sudden change of motion) loses most tracks on the few predicted
   // levels: track again with the whole pyramid, from the prediction, before giving them up.
   if (levels < config_.pyramid_levels && 2 * tracks_.size() < before.size()) {
     tracks_ = before;
     matches_.clear();
-    const Pyramid& prev_full = pyramid_of(prev, prev_slot, config_.pyramid_levels);
-    if (prev.id == cur.id) cur_slot = prev_slot;
-    const Pyramid& cur_full = pyramid_of(cur, cur_slot, config_.pyramid_levels);
-    track_into(cur, prev_full, cur_full, prediction, config_.pyramid_levels);
+    prev_pyr = pyramid_of(prev, config_.pyramid_levels);
+    cur_pyr = prev.id == cur.id ? prev_pyr : pyramid_of(cur, config_.pyramid_levels);
+    track_into(cur, *prev_pyr, *cur_pyr, prediction, config_.pyramid_levels);
     ++full_pyramid_retries_;
   }
-  const Pyramid& cur_pyr_final = *cur_slot;
   drop_crowded_tracks(cur.image.cols, cur.image.rows);
   if (static_cast<int>(tracks_.size()) < config_.min_tracks || tracks_.empty()) {
     const auto t0 = std::chrono::steady_clock::now();
-    top_up(cur, cur_pyr_final.padded);
+    top_up(cur, cur_pyr->padded);
     detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
 
   tracks_frame_id_ = cur.id;
   tracks_size_ = cur.image.size();
-  cached_pyramid_ = std::move(cur_slot);
+  pyramids_.keep(prev_pyr, cur_pyr);  // prev stays while it is the keyframe; cur is the next prev
   return matches_;
 }
 

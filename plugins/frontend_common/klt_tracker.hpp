@@ -1,15 +1,19 @@
 #pragma once
 // The klt frontend: pyramidal Lucas-Kanade tracking of corners that live across many frames.
-// Per call (prev, cur): continue the tracks of prev (if prev is the frame the tracks were left
-// in, else start afresh on prev), track them into cur on wrap-padded images, keep those that
-// pass the forward-backward check and land on usable pixels, and top up with new corners in cur
-// when fewer than min_tracks remain. New corners are born in cur and match from the next call.
+// Per call (prev, cur): take the tracks of prev — the last cur's tracks if prev is the last cur
+// (they continue), the reference's if prev is still the reference (a keyframe: its tracks are
+// followed into each new cur, from the hint-predicted positions), else corners detected afresh
+// on prev — track them into cur on wrap-padded images, keep those that pass the
+// forward-backward check and land on usable pixels, and top up with new corners in cur when
+// fewer than min_tracks remain. New corners are born in cur and match once cur is prev.
+// Pyramids live in a FrameCache: prepare() builds them ahead of match(), maybe on another thread.
 #include <cstdint>
 #include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "frame_cache.hpp"
 #include "frame_input.hpp"
 #include "motion_prediction.hpp"
 #include "pixel_match.hpp"
@@ -48,6 +52,8 @@ class KltTracker {
   /// prediction, LK starts at the predicted positions with predicted_pyramid_levels.
   const std::vector<PixelMatch>& match(const FrameImage& prev, const FrameImage& cur,
                                        const MotionPrediction& prediction = {});
+  /// Builds `frame`'s pyramid for a later match(); may run concurrently with match().
+  void prepare(const FrameImage& frame);
   void reset();
 
   const std::vector<Track>& tracks() const { return tracks_; }  ///< tracks left in the last cur
@@ -61,14 +67,17 @@ class KltTracker {
 
  private:
   struct Pyramid {
-    uint64_t frame_id = 0;
+    uint64_t id = 0;
+    int width = 0, height = 0;
     PaddedFrame padded;
     std::vector<cv::Mat> levels;
     int max_level = -1;  // levels.size() covers 0 .. max_level
   };
+  using PyramidPtr = FrameCache<Pyramid>::Ptr;
 
   int band_px() const;
-  const Pyramid& pyramid_of(const FrameImage& frame, std::optional<Pyramid>& slot, int max_level);
+  PyramidPtr pyramid_of(const FrameImage& frame, int max_level);  // cached, or built and timed
+  Pyramid build_pyramid(const FrameImage& frame, int max_level) const;
   void start_tracks(const FrameImage& frame, const PaddedFrame& padded);
   void track_into(const FrameImage& cur, const Pyramid& prev_pyr, const Pyramid& cur_pyr, const MotionPrediction& prediction,
                   int max_level);
@@ -76,10 +85,13 @@ class KltTracker {
   void top_up(const FrameImage& frame, const PaddedFrame& padded);
 
   KltConfig config_;
-  std::vector<Track> tracks_;
+  std::vector<Track> tracks_;  // in the last cur after a match (in prev during it)
   std::optional<uint64_t> tracks_frame_id_;
   cv::Size tracks_size_;
-  std::optional<Pyramid> cached_pyramid_;  // of the last cur: next call's prev
+  std::vector<Track> reference_tracks_;  // in the last prev: followed again while it stays prev
+  std::optional<uint64_t> reference_frame_id_;
+  cv::Size reference_size_;
+  FrameCache<Pyramid> pyramids_;
   std::vector<PixelMatch> matches_;
   uint64_t next_id_ = 0;
   size_t num_prev_ = 0, detections_run_ = 0, full_pyramid_retries_ = 0;

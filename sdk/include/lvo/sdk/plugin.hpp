@@ -141,6 +141,14 @@ class FeatureFrontend : public Instance {
   /// Fill `out` with correspondences prev -> cur held by this instance. `hint` may be null.
   virtual void match(const lvo_frame_view& prev, const lvo_frame_view& cur, const lvo_motion_hint* hint,
                      lvo_correspondences_2d_out& out) = 0;
+  /// Optional (ABI 1.1): the per-frame work that needs no other frame (detect, describe, build a
+  /// pyramid) for `frame`, ahead of the match() that uses it. A pipelined host calls it on its
+  /// projecting thread, concurrently with match() of an earlier frame (never with itself, reset()
+  /// or destroy()), so guard what both touch. Keep copies, not the frame's buffers (valid only
+  /// during the call). match() must give the same result whether or not prepare() ran, i.e. it
+  /// computes what it does not find. An exception here is not reported (last_error belongs to
+  /// match()): the frame is just not prepared, and the match() that needs it reports the error.
+  virtual void prepare(const lvo_frame_view& frame) { (void)frame; }
 };
 
 class OutlierRejector : public Instance {
@@ -205,6 +213,16 @@ struct Trampolines {
     if (!prev || !cur || !out) return null_argument(obj(self), "match(prev, cur, out)");
     return guarded(obj(self), [&] { obj(self)->match(*prev, *cur, hint, *out); });
   }
+  // Runs concurrently with match(), which owns last_error_: nothing is written there (see
+  // FeatureFrontend::prepare), a failure only leaves the frame unprepared.
+  static lvo_status prepare(void* self, const lvo_frame_view* frame) noexcept {
+    if (!frame) return LVO_ERROR_INVALID_INPUT;
+    try {
+      obj(self)->prepare(*frame);
+    } catch (...) {
+    }
+    return LVO_OK;
+  }
   static lvo_status reject(void* self, const lvo_reject_input* in, lvo_inliers_out* out) noexcept {
     if (!in || !out) return null_argument(obj(self), "reject(input, out)");
     return guarded(obj(self), [&] { obj(self)->reject(*in, *out); });
@@ -219,7 +237,7 @@ struct Trampolines {
       static const lvo_projector_vtable vt{base(sizeof(lvo_projector_vtable)), &project};
       return &vt;
     } else if constexpr (std::is_base_of_v<FeatureFrontend, T>) {
-      static const lvo_frontend_vtable vt{base(sizeof(lvo_frontend_vtable)), &match, nullptr};
+      static const lvo_frontend_vtable vt{base(sizeof(lvo_frontend_vtable)), &match, &prepare};
       return &vt;
     } else if constexpr (std::is_base_of_v<OutlierRejector, T>) {
       static const lvo_rejector_vtable vt{base(sizeof(lvo_rejector_vtable)), &reject};
