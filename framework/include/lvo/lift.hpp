@@ -76,9 +76,10 @@ double lift_weight(double range_prev_m, double range_cur_m, const LiftOptions& o
 
 /// Lifts `count` matches (prev pixel in `prev`, cur pixel in `cur`) into `out`, which is
 /// cleared first; its capacity is reused (no allocation once it has held `count`). `stats`,
-/// if given, is overwritten.
+/// if given, is overwritten; `source_index`, if given, gets the index of the match each output
+/// came from (e.g. to look up its pixel's firing time).
 void lift_correspondences(const LidarScan& prev, const LidarScan& cur, const lvo_correspondence_2d* matches,
                           std::size_t count, const LiftOptions& options, std::vector<lvo_correspondence_3d>& out,
-                          LiftStats* stats = nullptr);
+                          LiftStats* stats = nullptr, std::vector<uint32_t>* source_index = nullptr);
 
 }  // namespace lvo

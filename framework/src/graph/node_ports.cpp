@@ -86,6 +86,15 @@ const std::vector<host::ParamInfo>& runner_params() {
       integer("min_inliers", 8, 3, 100000, "A step with fewer inliers falls back to the constant-velocity prediction."),
       number("max_step_translation_m", 10.0, 0.0, 1e6, "m", "A step moving farther than this is rejected as a failure."),
       number("max_step_rotation_deg", 90.0, 0.0, 180.0, "deg", "A step rotating more than this is rejected as a failure."),
+      boolean("deskew", false,
+              "Undistort each scan's xyz for the motion during its sweep (per-column timestamps, constant velocity); "
+              "skipped for inputs without timestamps."),
+      boolean("keyframes", false,
+              "Match each scan against the last keyframe instead of the previous scan: no drift while standing still or creeping."),
+      number("keyframe_max_translation_m", 1.0, 0.0, 1e3, "m", "With keyframes: a new keyframe once a scan is farther than this from the last."),
+      number("keyframe_max_rotation_deg", 10.0, 0.0, 180.0, "deg", "With keyframes: a new keyframe once a scan has rotated more than this from the last."),
+      integer("keyframe_min_inliers", 100, 3, 100000,
+              "With keyframes: a new keyframe after a step with fewer inliers than this (the overlap is shrinking)."),
   };
   return params;
 }

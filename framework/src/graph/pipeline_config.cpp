@@ -244,6 +244,11 @@ RunnerConfig read_runner(const YAML::Node& node, const YamlContext& ctx) {
   r.min_inliers = static_cast<int>(graph::param_number(v, "min_inliers"));
   r.max_step_translation_m = graph::param_number(v, "max_step_translation_m");
   r.max_step_rotation_deg = graph::param_number(v, "max_step_rotation_deg");
+  r.deskew = graph::param_number(v, "deskew") != 0.0;
+  r.keyframes = graph::param_number(v, "keyframes") != 0.0;
+  r.keyframe_max_translation_m = graph::param_number(v, "keyframe_max_translation_m");
+  r.keyframe_max_rotation_deg = graph::param_number(v, "keyframe_max_rotation_deg");
+  r.keyframe_min_inliers = static_cast<int>(graph::param_number(v, "keyframe_min_inliers"));
   return r;
 }
 

@@ -173,12 +173,13 @@ double lift_weight(double range_prev_m, double range_cur_m, const LiftOptions& o
 
 void lift_correspondences(const LidarScan& prev, const LidarScan& cur, const lvo_correspondence_2d* matches,
                           std::size_t count, const LiftOptions& options, std::vector<lvo_correspondence_3d>& out,
-                          LiftStats* stats) {
+                          LiftStats* stats, std::vector<uint32_t>* source_index) {
   const ScanGrid grid_prev(prev);
   const ScanGrid grid_cur(cur);
   if (count > 0 && matches == nullptr) throw std::invalid_argument("lift: matches is null with count > 0");
   out.clear();
   out.reserve(count);
+  if (source_index) source_index->clear();
   LiftStats local;
   local.input = count;
   for (std::size_t i = 0; i < count; ++i) {
@@ -196,6 +197,7 @@ void lift_correspondences(const LidarScan& prev, const LidarScan& cur, const lvo
     store_point(p_cur.xyz_m, c.p_cur);
     c.weight = lift_weight(p_prev.range_m, p_cur.range_m, options);
     out.push_back(c);
+    if (source_index) source_index->push_back(static_cast<uint32_t>(i));
   }
   if (stats) *stats = local;
 }

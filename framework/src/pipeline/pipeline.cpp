@@ -15,6 +15,7 @@
 #include "lvo/errors.hpp"
 #include "lvo/lift.hpp"
 #include "lvo/sdk/eigen.hpp"
+#include "pipeline/deskew.hpp"
 #include "pipeline/image_frame.hpp"
 
 namespace lvo {
@@ -60,6 +61,8 @@ struct NodeState {
   std::vector<lvo_correspondence_2d> matches;
   std::vector<lvo_correspondence_3d> correspondences;  // lift output, or rejector's merged input
   std::vector<lvo_correspondence_3d> lift_scratch;     // one input's lifted matches (capacity reused)
+  std::vector<uint32_t> lift_source;                   // match index of each lifted scratch entry
+  std::vector<double> times_cur_s;                     // per correspondence: firing time of p_cur (deskew only)
   std::vector<uint32_t> inliers;
   bool has_model = false;
   double T_model[16] = {};
@@ -74,6 +77,14 @@ LiftOptions lift_options_of(const NodeConfig& n) {
   o.subpixel = graph::param_number(n.params, "subpixel") != 0.0;
   o.weight_reference_range_m = graph::param_number(n.params, "weight_reference_range_m");
   return o;
+}
+
+/// Seconds after the scan time at which the pixel under continuous coordinates (u, v) fired.
+double firing_time_s(const LidarScan& scan, float u, float v) {
+  const int row = std::clamp(static_cast<int>(std::floor(v)), 0, scan.height - 1);
+  int col = static_cast<int>(std::floor(u)) % scan.width;
+  if (col < 0) col += scan.width;
+  return static_cast<double>(scan.pixel_timestamp_ns(row, col) - scan.timestamp_ns()) * 1e-9;
 }
 
 double rotation_angle_deg(const Eigen::Matrix3d& R) {
@@ -93,7 +104,15 @@ struct ProjectedScan::Data {
 struct Pipeline::Impl {
   const PipelineConfig config;  // a copy: NodeState points into it
   std::vector<NodeState> nodes;
-  std::shared_ptr<const LidarScan> scan_prev;
+  // Matching reference: the previous scan, or with runner.keyframes the last keyframe.
+  std::shared_ptr<const LidarScan> scan_ref;
+  std::shared_ptr<const LidarScan> scan_last;         // the last scan stepped (deskewed if enabled)
+  Eigen::Matrix4d T_ref_last = Eigen::Matrix4d::Identity();  // pose of the last scan in the reference frame
+  bool last_becomes_reference = true;                // decided at the end of each step
+  std::vector<std::shared_ptr<LidarScan>> deskew_buffers;  // recycled once nobody else holds them
+  std::optional<SweepVelocity> velocity_last;        // estimated sweep velocity of the last scan
+  SweepVelocity velocity_cur_applied;                // what this step's scan was deskewed with
+  std::optional<SweepVelocity> sweep_correction;     // the solver's continuous-time estimate, this step
   uint64_t next_frame_id = 1;  // only project() touches it
   std::mutex spare_mutex;      // project() and step() may run on different threads
   std::vector<std::vector<ImageFrame>> spare_frames;
@@ -153,10 +172,14 @@ struct Pipeline::Impl {
   void run_lift(NodeState& s, const LidarScan& prev, const LidarScan& cur, StepResult& r) {
     const auto t0 = Clock::now();
     s.correspondences.clear();
+    s.times_cur_s.clear();
     for (NodeState* in : produced_inputs(s)) {
       LiftStats stats;
-      lift_correspondences(prev, cur, in->matches.data(), in->matches.size(), s.lift_options, s.lift_scratch, &stats);
+      lift_correspondences(prev, cur, in->matches.data(), in->matches.size(), s.lift_options, s.lift_scratch, &stats,
+                           &s.lift_source);
       s.correspondences.insert(s.correspondences.end(), s.lift_scratch.begin(), s.lift_scratch.end());
+      if (r.deskewed)
+        for (uint32_t i : s.lift_source) s.times_cur_s.push_back(firing_time_s(cur, in->matches[i].u_cur, in->matches[i].v_cur));
     }
     r.num_lifted += s.correspondences.size();
     s.produced = true;
@@ -166,8 +189,11 @@ struct Pipeline::Impl {
   void run_rejector(NodeState& s, const lvo_motion_hint& hint, StepResult& r) {
     const auto t0 = Clock::now();
     s.correspondences.clear();  // merged inputs: the indices below refer to this array
-    for (NodeState* in : produced_inputs(s))
+    s.times_cur_s.clear();
+    for (NodeState* in : produced_inputs(s)) {
       s.correspondences.insert(s.correspondences.end(), in->correspondences.begin(), in->correspondences.end());
+      s.times_cur_s.insert(s.times_cur_s.end(), in->times_cur_s.begin(), in->times_cur_s.end());
+    }
     lvo_reject_input input{sizeof(lvo_reject_input), s.correspondences.data(), s.correspondences.size(), &hint};
     lvo_inliers_out out{};
     s.rejector->reject(input, out);
@@ -199,6 +225,14 @@ struct Pipeline::Impl {
     input.scan_prev = &view_prev;
     input.scan_cur = &view_cur;
     input.hint = &hint;
+    if (r.deskewed && rejector.times_cur_s.size() == rejector.correspondences.size()) {
+      input.time_cur_s = rejector.times_cur_s.data();
+      const SweepVelocity& v = velocity_cur_applied;
+      for (int k = 0; k < 3; ++k) {
+        input.deskew_velocity_cur[k] = v.angular_rad_per_s[k];
+        input.deskew_velocity_cur[3 + k] = v.linear_m_per_s[k];
+      }
+    }
     const auto t0 = Clock::now();
     s.solver->solve(input, s.pose);
     r.times.solve_ms += ms_since(t0);
@@ -220,6 +254,15 @@ struct Pipeline::Impl {
     r.rmse_m = s.pose.rmse_m;
     r.condition = s.pose.condition;
     r.ok = true;
+    sweep_correction.reset();
+    if (s.pose.has_sweep_velocity) {
+      SweepVelocity c;
+      for (int k = 0; k < 3; ++k) {
+        c.angular_rad_per_s[k] = s.pose.sweep_velocity_correction[k];
+        c.linear_m_per_s[k] = s.pose.sweep_velocity_correction[3 + k];
+      }
+      if (c.angular_rad_per_s.allFinite() && c.linear_m_per_s.allFinite()) sweep_correction = c;
+    }
   }
 
   /// Projector nodes only (ProjectedScan's comment says why this half is separate). Frames are
@@ -260,26 +303,75 @@ struct Pipeline::Impl {
     return out;
   }
 
+  /// A scan buffer for a deskewed copy; reuses one that no step and no caller holds any more.
+  std::shared_ptr<LidarScan> deskew_buffer() {
+    for (const std::shared_ptr<LidarScan>& b : deskew_buffers)
+      if (b.use_count() == 1) return b;
+    deskew_buffers.push_back(std::make_shared<LidarScan>());
+    return deskew_buffers.back();
+  }
+
+  /// `scan` undistorted for `velocity`, or `scan` itself when deskew is off or impossible (no
+  /// timestamps, no motion estimate yet).
+  std::shared_ptr<const LidarScan> deskewed(const std::shared_ptr<const LidarScan>& scan,
+                                            const std::optional<SweepVelocity>& velocity, StepResult& r) {
+    if (!config.runner.deskew || !velocity || !can_deskew(*scan)) return scan;
+    const auto t0 = Clock::now();
+    std::shared_ptr<LidarScan> out = deskew_buffer();
+    deskew_scan(*scan, *velocity, *out);
+    r.times.deskew_ms += ms_since(t0);
+    r.deskewed = true;
+    return out;
+  }
+
+  /// Keyframe policy: the scan just stepped becomes the next reference unless keyframes are on
+  /// and it is still close to the current one with enough inliers (then matching against the
+  /// same keyframe again does not add this step's error to the trajectory).
+  bool becomes_reference(const StepResult& r, const Eigen::Matrix4d& T_ref_cur) const {
+    const RunnerConfig& rc = config.runner;
+    if (!rc.keyframes || !r.has_step || !r.ok) return true;
+    return T_ref_cur.topRightCorner<3, 1>().norm() > rc.keyframe_max_translation_m ||
+           rotation_angle_deg(T_ref_cur.topLeftCorner<3, 3>()) > rc.keyframe_max_rotation_deg ||
+           static_cast<int>(r.num_inliers) < rc.keyframe_min_inliers;
+  }
+
   StepResult step(ProjectedScan projected, const std::optional<Eigen::Matrix4d>& prediction) {
     const auto t_start = Clock::now();
     ProjectedScan::Data& in = *projected.data_;
-    const LidarScan& scan = *in.scan;
     StepResult r;
-    r.has_step = scan_prev != nullptr;
     r.times.project_ms = in.project_ms;
     r.times.detect_ms = in.prepare_ms;
+
+    // The last scan becomes the reference, or the keyframe stays.
+    if (last_becomes_reference && scan_last) {
+      scan_ref = scan_last;
+      T_ref_last = Eigen::Matrix4d::Identity();
+    }
+    r.has_step = scan_ref != nullptr;
+    r.keyframe_index = scan_ref ? scan_ref->scan_index : in.scan->scan_index;
+    const double dt_s = scan_last ? static_cast<double>(in.scan->timestamp_ns() - scan_last->timestamp_ns()) * 1e-9 : 0.0;
+    // The sweep velocity of the last scan is the best guess for this one's (the motion during the
+    // sweep is what distorts it); before any estimate, the constant-velocity prediction.
+    std::optional<SweepVelocity> velocity_guess = velocity_last;
+    if (!velocity_guess && prediction && dt_s > 0.0) velocity_guess = velocity_of_step(*prediction, dt_s);
+    const std::shared_ptr<const LidarScan> cur = deskewed(in.scan, velocity_guess, r);
+    if (r.deskewed) velocity_cur_applied = *velocity_guess;
+    sweep_correction.reset();
+    const LidarScan& scan = *cur;
+
+    // Stages see the motion from the reference to this scan.
     lvo_motion_hint hint{};
     hint.struct_size = sizeof(lvo_motion_hint);
     hint.has_prediction = prediction.has_value();
-    sdk::to_array(prediction.value_or(Eigen::Matrix4d::Identity()), hint.T_prev_cur);
+    sdk::to_array(T_ref_last * prediction.value_or(Eigen::Matrix4d::Identity()), hint.T_prev_cur);
 
     for (NodeState& s : nodes) s.produced = false;
-    // Install this scan's images: cur becomes prev, the projected frame becomes cur, and the
-    // frame that falls out goes back to project() for reuse.
+    // Install this scan's images: it becomes cur; the old cur becomes prev if it is the new
+    // reference, and the frame that falls out goes back to project() for reuse.
     for (size_t i = 0; i < nodes.size(); ++i) {
       NodeState& s = nodes[i];
       if (!s.projector) continue;
-      std::swap(s.frame_prev, s.frame_cur);
+      if (last_becomes_reference) std::swap(s.frame_prev, s.frame_cur);
       std::swap(s.frame_cur, in.frames[i]);
       s.produced = true;
     }
@@ -288,25 +380,27 @@ struct Pipeline::Impl {
       if (spare_frames.size() < 4) spare_frames.push_back(std::move(in.frames));
     }
 
+    Eigen::Matrix4d T_ref_cur = Eigen::Matrix4d::Identity();
     if (r.has_step) {
+      const LidarScan& ref = *scan_ref;
       for (NodeState& s : nodes) {
         try {
           switch (s.config->kind) {
             case NodeKind::Projector: break;
             case NodeKind::Frontend: {
               NodeState& image_node = state(s.config->inputs.at("image").front());
-              if (image_node.produced && image_node.frame_prev.valid()) run_frontend(s, image_node, hint, *scan_prev, scan, r);
+              if (image_node.produced && image_node.frame_prev.valid()) run_frontend(s, image_node, hint, ref, scan, r);
               break;
             }
             case NodeKind::Lift:
-              if (!produced_inputs(s).empty()) run_lift(s, *scan_prev, scan, r);
+              if (!produced_inputs(s).empty()) run_lift(s, ref, scan, r);
               break;
             case NodeKind::Rejector:
               if (!produced_inputs(s).empty()) run_rejector(s, hint, r);
               break;
             case NodeKind::Solver: {
               NodeState& rej = state(s.config->inputs.at("inliers").front());
-              if (rej.produced) run_solver(s, rej, hint, *scan_prev, scan, r);
+              if (rej.produced) run_solver(s, rej, hint, ref, scan, r);
               break;
             }
           }
@@ -321,8 +415,32 @@ struct Pipeline::Impl {
         r.failure = e.what();
       }
       if (!r.ok && r.failure.empty()) r.failure = "the output node '" + config.output_node + "' produced no pose";
+      if (r.ok) {
+        T_ref_cur = r.T_prev_cur;
+        r.T_prev_cur = T_ref_last.inverse() * T_ref_cur;  // callers chain scan-to-scan steps
+      }
     }
-    scan_prev = std::move(in.scan);
+
+    last_becomes_reference = becomes_reference(r, T_ref_cur);
+    // This scan's sweep velocity: the solver's continuous-time estimate, else the step's motion.
+    velocity_last.reset();
+    if (r.ok && sweep_correction) {
+      SweepVelocity v = velocity_cur_applied;
+      v.angular_rad_per_s += sweep_correction->angular_rad_per_s;
+      v.linear_m_per_s += sweep_correction->linear_m_per_s;
+      velocity_last = v;
+    } else if (r.ok && dt_s > 0.0) {
+      velocity_last = velocity_of_step(r.T_prev_cur, dt_s);
+    } else if (r.deskewed) {
+      velocity_last = velocity_cur_applied;
+    }
+    if (last_becomes_reference && r.ok && r.deskewed)
+      scan_last = deskewed(in.scan, velocity_last, r);  // the estimate beats the guess it was deskewed with
+    else
+      scan_last = cur;
+    T_ref_last = T_ref_cur;
+    r.new_keyframe = last_becomes_reference;
+    in.scan.reset();
     // Projection ran earlier (maybe on another thread): its time is added, not the gap between.
     r.times.total_ms = in.project_ms + in.prepare_ms + ms_since(t_start);
     return r;
@@ -358,10 +476,14 @@ StepResult Pipeline::step(ProjectedScan projected, const std::optional<Eigen::Ma
   return impl_->step(std::move(projected), T_prev_cur_predicted);
 }
 
-const LidarScan* Pipeline::last_scan() const { return impl_->scan_prev.get(); }
+const LidarScan* Pipeline::last_scan() const { return impl_->scan_last.get(); }
 
 void Pipeline::reset() {
-  impl_->scan_prev.reset();
+  impl_->scan_ref.reset();
+  impl_->scan_last.reset();
+  impl_->T_ref_last = Eigen::Matrix4d::Identity();
+  impl_->last_becomes_reference = true;
+  impl_->velocity_last.reset();
   for (NodeState& s : impl_->nodes) {
     s.frame_prev.invalidate();  // keeps the pixel buffers for the next sequence
     s.frame_cur.invalidate();

@@ -57,7 +57,7 @@ void TrajectoryWriter::write(double timestamp_s, const Eigen::Matrix4d& T_world_
 
 const char* DiagnosticsWriter::header() {
   return "scan,timestamp_s,status,features_prev,features_cur,matches,lifted,inliers,inlier_ratio,rmse_m,condition,"
-         "step_translation_m,project_ms,detect_ms,match_ms,lift_ms,reject_ms,solve_ms,total_ms,message";
+         "step_translation_m,project_ms,deskew_ms,detect_ms,match_ms,lift_ms,reject_ms,solve_ms,total_ms,keyframe,message";
 }
 
 DiagnosticsWriter::DiagnosticsWriter(const std::string& dir) : file_(dir + "/diagnostics.csv") { file_.append(header()); }
@@ -68,11 +68,12 @@ void DiagnosticsWriter::write(uint64_t scan_index, double timestamp_s, const std
     if (c == '"' || c == '\n' || c == '\r') c = '\'';
   const double inlier_ratio = s.num_lifted > 0 ? static_cast<double>(s.num_inliers) / s.num_lifted : 0.0;
   char buf[512];
-  std::snprintf(buf, sizeof(buf), "%llu,%.9f,%s,%zu,%zu,%zu,%zu,%zu,%.4f,%.6f,%.6f,%.6f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,",
+  std::snprintf(buf, sizeof(buf), "%llu,%.9f,%s,%zu,%zu,%zu,%zu,%zu,%.4f,%.6f,%.6f,%.6f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%llu,",
                 static_cast<unsigned long long>(scan_index), timestamp_s, status.c_str(), s.num_features_prev,
                 s.num_features_cur, s.num_matches, s.num_lifted, s.num_inliers, inlier_ratio, s.rmse_m, s.condition,
-                s.T_prev_cur.topRightCorner<3, 1>().norm(), s.times.project_ms, s.times.detect_ms, s.times.match_ms,
-                s.times.lift_ms, s.times.reject_ms, s.times.solve_ms, s.times.total_ms);
+                s.T_prev_cur.topRightCorner<3, 1>().norm(), s.times.project_ms, s.times.deskew_ms, s.times.detect_ms,
+                s.times.match_ms, s.times.lift_ms, s.times.reject_ms, s.times.solve_ms, s.times.total_ms,
+                static_cast<unsigned long long>(s.keyframe_index));
   file_.append(std::string(buf) + "\"" + message + "\"");
 }
 

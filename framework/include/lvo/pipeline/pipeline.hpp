@@ -16,6 +16,7 @@ namespace lvo {
 /// Wall time per stage for one scan, summed over the nodes of each kind, milliseconds.
 struct StageTimes {
   double project_ms = 0;
+  double deskew_ms = 0;  ///< motion deskew of the scan (runner.deskew)
   double detect_ms = 0;  ///< reported by the frontend (0 if it does not measure)
   double match_ms = 0;   ///< whole frontend call minus detect_ms
   double lift_ms = 0;
@@ -33,6 +34,9 @@ struct StepResult {
   size_t num_features_prev = 0, num_features_cur = 0;
   size_t num_matches = 0, num_lifted = 0, num_inliers = 0;
   double rmse_m = 0, condition = 0;
+  bool deskewed = false;        ///< the scan's xyz were motion-deskewed before matching
+  uint64_t keyframe_index = 0;  ///< scan_index of the reference this scan was matched against
+  bool new_keyframe = false;    ///< this scan is the reference of the next step
   StageTimes times;
 };
 

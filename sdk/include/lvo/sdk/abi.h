@@ -181,6 +181,13 @@ typedef struct lvo_solve_input {
   const lvo_scan_view* scan_cur;  /**< may be NULL */
   /* ABI 1.1 */
   const lvo_motion_hint* hint;    /**< the runner's motion prediction for this step, or NULL */
+  /** `count` entries, or NULL: when each correspondence's current point was fired, seconds after
+   *  scan_cur's timestamp (its column-0 time). Given only when the host deskews the scans: then
+   *  scan_prev is undistorted with its estimated sweep velocity and scan_cur (and the points)
+   *  with the velocity in `deskew_velocity_cur`, and a continuous-time solver may estimate the
+   *  rest (lvo_pose_out.sweep_velocity_correction). */
+  const double* time_cur_s;
+  double deskew_velocity_cur[6];  /**< (angular rad/s, linear m/s) in the cur frame, applied to scan_cur */
 } lvo_solve_input;
 
 /** Output of a pose solver. */
@@ -192,6 +199,12 @@ typedef struct lvo_pose_out {
                                eigenvalues l0<=l1<=l2 of the centred point spread; 0 = collinear (degenerate),
                                a flat non-collinear set is fine */
   uint64_t num_used;      /**< correspondences used */
+  /* ABI 1.1 */
+  /** 1 if the solver estimated the velocity of the cur sensor during its sweep (needs
+   *  lvo_solve_input.time_cur_s): the host then re-deskews scan_cur with deskew_velocity_cur +
+   *  this correction before it serves as the next reference. */
+  int32_t has_sweep_velocity;
+  double sweep_velocity_correction[6]; /**< (angular rad/s, linear m/s) in the cur frame */
 } lvo_pose_out;
 
 /* ----------------------------------------------------------------------------------------- */

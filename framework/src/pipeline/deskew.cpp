@@ -1,0 +1,64 @@
+#include "pipeline/deskew.hpp"
+
+#include <algorithm>
+
+#include <Eigen/Geometry>
+
+namespace lvo {
+
+bool can_deskew(const LidarScan& scan) {
+  if (scan.width <= 0 || static_cast<int>(scan.column_timestamp_ns.size()) != scan.width) return false;
+  const auto [lo, hi] = std::minmax_element(scan.column_timestamp_ns.begin(), scan.column_timestamp_ns.end());
+  return *hi > *lo;
+}
+
+SweepVelocity velocity_of_step(const Eigen::Matrix4d& T_prev_cur, double dt_s) {
+  SweepVelocity v;
+  if (!(dt_s > 0.0)) return v;
+  const Eigen::AngleAxisd step_rotation(Eigen::Matrix3d(T_prev_cur.topLeftCorner<3, 3>()));
+  v.angular_rad_per_s = step_rotation.axis() * step_rotation.angle() / dt_s;
+  v.linear_m_per_s = T_prev_cur.topRightCorner<3, 1>() / dt_s;
+  return v;
+}
+
+void deskew_scan(const LidarScan& scan, const SweepVelocity& velocity, LidarScan& out) {
+  out = scan;  // vector assignment keeps out's capacity: no allocation once warmed up
+  if (!can_deskew(scan)) return;
+  const Eigen::Vector3d& omega_rad_per_s = velocity.angular_rad_per_s;
+  const Eigen::Vector3d& velocity_m_per_s = velocity.linear_m_per_s;
+
+  // One transform per staggered column (all beams of a column fire together): pose of the
+  // sensor at the column's time in the frame of the sensor at the scan time.
+  const int W = scan.width, H = scan.height;
+  std::vector<Eigen::Matrix3f> R_scan_column(static_cast<size_t>(W));
+  std::vector<Eigen::Vector3f> t_scan_column(static_cast<size_t>(W));
+  const int64_t t0_ns = scan.timestamp_ns();
+  for (int m = 0; m < W; ++m) {
+    const double tau_s = static_cast<double>(scan.column_timestamp_ns[static_cast<size_t>(m)] - t0_ns) * 1e-9;
+    const Eigen::Vector3d rotvec = omega_rad_per_s * tau_s;
+    const double angle = rotvec.norm();
+    const Eigen::Matrix3d R =
+        angle > 1e-12 ? Eigen::AngleAxisd(angle, rotvec / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+    R_scan_column[static_cast<size_t>(m)] = R.cast<float>();
+    t_scan_column[static_cast<size_t>(m)] = (velocity_m_per_s * tau_s).cast<float>();
+  }
+  for (int r = 0; r < H; ++r) {
+    const int shift = (scan.sensor && r < static_cast<int>(scan.sensor->pixel_shift_by_row.size()))
+                          ? scan.sensor->pixel_shift_by_row[static_cast<size_t>(r)]
+                          : 0;
+    for (int c = 0; c < W; ++c) {
+      const size_t i = static_cast<size_t>(r) * W + c;
+      if (!scan.valid[i]) continue;
+      int m = (c - shift) % W;  // the staggered column this pixel was fired in
+      if (m < 0) m += W;
+      float* p = &out.xyz_m[3 * i];
+      const Eigen::Vector3f q = R_scan_column[static_cast<size_t>(m)] * Eigen::Map<const Eigen::Vector3f>(p) +
+                                t_scan_column[static_cast<size_t>(m)];
+      p[0] = q.x();
+      p[1] = q.y();
+      p[2] = q.z();
+    }
+  }
+}
+
+}  // namespace lvo
