@@ -1,10 +1,11 @@
 // The orb and brisk frontends (as their plugins build them, default parameters) on synthetic
 // image pairs with known motion: circular shifts across the seam, sub-pixel shifts, masks,
-// caching by frame id.
+// caching by frame id, prepare() ahead (also from another thread) and keyframes.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <functional>
+#include <thread>
 
 #include "default_params.hpp"
 #include "frontend_params.hpp"
@@ -32,7 +33,27 @@ class DescriptorFrontendTest : public ::testing::TestWithParam<Flavour> {
     return GetParam().make(p.params());
   }
   SyntheticScene scene_{{1024, 128, 5.0, 11}};
+
+  /// Frames moving 2.5 px right and 0.2 px down per frame, ids 10, 11, ...
+  std::vector<FrameImage> walk(int n) const {
+    std::vector<FrameImage> frames;
+    for (int i = 0; i < n; ++i)
+      frames.push_back(make_frame(static_cast<uint64_t>(10 + i), scene_.render(2.5 * i, 0.2 * i, 1.0, static_cast<uint64_t>(i))));
+    return frames;
+  }
 };
+
+// Bit for bit: prepare() and the cache change where the work is done, never a number.
+void expect_identical(const std::vector<PixelMatch>& a, const std::vector<PixelMatch>& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].prev.x, b[i].prev.x) << what << " match " << i;
+    ASSERT_EQ(a[i].prev.y, b[i].prev.y) << what << " match " << i;
+    ASSERT_EQ(a[i].cur.x, b[i].cur.x) << what << " match " << i;
+    ASSERT_EQ(a[i].cur.y, b[i].cur.y) << what << " match " << i;
+    ASSERT_EQ(a[i].score, b[i].score) << what << " match " << i;
+  }
+}
 
 TEST_P(DescriptorFrontendTest, CircularShiftAcrossTheSeam) {
   DescriptorFrontend frontend = make();
@@ -108,6 +129,79 @@ TEST_P(DescriptorFrontendTest, DetectsEachFrameOnceInASequenceAndResetForgets) {
   frontend.reset();
   frontend.match(f2, f3);
   EXPECT_EQ(frontend.frames_detected(), 2u);
+}
+
+TEST_P(DescriptorFrontendTest, PrepareAheadGivesTheSameMatchesAndDetectsEachFrameOnce) {
+  const std::vector<FrameImage> frames = walk(6);
+  DescriptorFrontend plain = make(), prepared = make();
+  prepared.prepare(frames[0]);
+  prepared.prepare(frames[1]);
+  for (size_t i = 1; i < frames.size(); ++i) {
+    if (i + 1 < frames.size()) prepared.prepare(frames[i + 1]);  // one frame ahead, as the pipelined host does
+    const std::vector<PixelMatch> expected = plain.match(frames[i - 1], frames[i]);
+    ASSERT_GE(expected.size(), 200u);
+    expect_identical(prepared.match(frames[i - 1], frames[i]), expected, "step " + std::to_string(i));
+    EXPECT_EQ(prepared.num_features_prev(), plain.num_features_prev());
+    EXPECT_EQ(prepared.num_features_cur(), plain.num_features_cur());
+    EXPECT_EQ(prepared.detect_ms(), 0.0) << "both frames were prepared";
+  }
+  EXPECT_EQ(prepared.frames_detected(), frames.size());
+  EXPECT_EQ(plain.frames_detected(), frames.size());
+}
+
+TEST_P(DescriptorFrontendTest, PrepareOnAnotherThreadDuringMatchGivesTheSameMatches) {
+  const std::vector<FrameImage> frames = walk(6);
+  DescriptorFrontend plain = make(), pipelined = make();
+  pipelined.prepare(frames[0]);
+  pipelined.prepare(frames[1]);
+  for (size_t i = 1; i < frames.size(); ++i) {
+    std::thread ahead;
+    if (i + 1 < frames.size()) ahead = std::thread([&] { pipelined.prepare(frames[i + 1]); });
+    const std::vector<PixelMatch> got = pipelined.match(frames[i - 1], frames[i]);
+    if (ahead.joinable()) ahead.join();
+    expect_identical(got, plain.match(frames[i - 1], frames[i]), "step " + std::to_string(i));
+  }
+  EXPECT_EQ(pipelined.frames_detected(), frames.size());
+}
+
+TEST_P(DescriptorFrontendTest, PreparedFramesAreBounded) {
+  const std::vector<FrameImage> frames = walk(9);
+  DescriptorFrontend frontend = make();
+  for (const FrameImage& f : frames) frontend.prepare(f);
+  EXPECT_EQ(frontend.frames_cached(), 4u) << "at most 4 frames prepared ahead; the oldest go first";
+  frontend.match(frames[0], frames[8]);  // frames[0] was evicted: detected again, correctly
+  EXPECT_EQ(frontend.frames_detected(), frames.size() + 1);
+  EXPECT_GT(lvo::test::displacement_stats(frontend.match(frames[7], frames[8]), 2.5, 0.2, 1.0, 1024).fraction(), 0.9);
+}
+
+TEST_P(DescriptorFrontendTest, AKeyframeIsDetectedOnceAndMatchedToEachNewFrame) {
+  const std::vector<FrameImage> frames = walk(5);
+  DescriptorFrontend keyframed = make();
+  for (size_t i = 1; i < frames.size(); ++i) {
+    keyframed.prepare(frames[i]);
+    DescriptorFrontend fresh = make();
+    const std::vector<PixelMatch>& matches = keyframed.match(frames[0], frames[i]);
+    expect_identical(matches, fresh.match(frames[0], frames[i]), "K -> frame " + std::to_string(i));
+    EXPECT_GT(lvo::test::displacement_stats(matches, 2.5 * i, 0.2 * i, 1.0, 1024).fraction(), 0.9) << i;
+  }
+  EXPECT_EQ(keyframed.frames_detected(), frames.size()) << "K once, each cur once";
+  // The last cur becomes the keyframe: no detection either.
+  const FrameImage next = make_frame(20, scene_.render(2.5 * 5, 0.2 * 5, 1.0, 5));
+  keyframed.prepare(next);
+  keyframed.match(frames[4], next);
+  EXPECT_EQ(keyframed.frames_detected(), frames.size() + 1);
+}
+
+TEST_P(DescriptorFrontendTest, PrevNeedNotBeTheLastCur) {
+  const std::vector<FrameImage> frames = walk(5);
+  DescriptorFrontend frontend = make();
+  frontend.match(frames[0], frames[1]);
+  frontend.match(frames[1], frames[2]);
+  frontend.match(frames[2], frames[3]);
+  // frames[1] is neither the reference (frames[2]) nor the last cur (frames[3]) any more.
+  DescriptorFrontend fresh = make();
+  expect_identical(frontend.match(frames[1], frames[4]), fresh.match(frames[1], frames[4]), "older prev");
+  EXPECT_GT(lvo::test::displacement_stats(fresh.match(frames[1], frames[4]), 7.5, 0.6, 1.0, 1024).fraction(), 0.9);
 }
 
 TEST_P(DescriptorFrontendTest, DisplacementGateRejectsFarPairs) {

@@ -1,9 +1,11 @@
 // The klt frontend (as its plugin builds it, default parameters) on synthetic sequences with
 // known motion: sub-pixel accuracy, tracking across the seam, tracks living across frames,
-// dropping at invalid pixels, re-detection, restart on a sequence break.
+// dropping at invalid pixels, re-detection, restart on a sequence break, prepare() ahead (also
+// from another thread) and keyframes.
 #include <gtest/gtest.h>
 
 #include <set>
+#include <thread>
 
 #include "default_params.hpp"
 #include "frontend_params.hpp"
@@ -23,7 +25,27 @@ class KltTrackerTest : public ::testing::Test {
     return make_klt_tracker(p.params());
   }
   SyntheticScene scene_{{1024, 128, 5.0, 21}};
+
+  /// Frames moving 1.5 px right and 0.2 px down per frame, ids 10, 11, ...
+  std::vector<FrameImage> walk(int n) const {
+    std::vector<FrameImage> frames;
+    for (int i = 0; i < n; ++i)
+      frames.push_back(make_frame(static_cast<uint64_t>(10 + i), scene_.render(1.5 * i, 0.2 * i, 1.0, static_cast<uint64_t>(i))));
+    return frames;
+  }
 };
+
+// Bit for bit: prepare() and the pyramid cache change where the work is done, never a number.
+void expect_identical(const std::vector<PixelMatch>& a, const std::vector<PixelMatch>& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].prev.x, b[i].prev.x) << what << " match " << i;
+    ASSERT_EQ(a[i].prev.y, b[i].prev.y) << what << " match " << i;
+    ASSERT_EQ(a[i].cur.x, b[i].cur.x) << what << " match " << i;
+    ASSERT_EQ(a[i].cur.y, b[i].cur.y) << what << " match " << i;
+    ASSERT_EQ(a[i].score, b[i].score) << what << " match " << i;
+  }
+}
 
 TEST_F(KltTrackerTest, SubPixelShiftIsMeasuredToATenthOfAPixel) {
   KltTracker klt = make();
@@ -124,6 +146,76 @@ TEST_F(KltTrackerTest, ForwardBackwardCheckRejectsAnUnrelatedImage) {
   SyntheticScene other({1024, 128, 5.0, 99});
   const auto& matches = klt.match(make_frame(1, scene_.render(0, 0)), make_frame(2, other.render(0, 0)));
   EXPECT_LT(static_cast<double>(matches.size()), 0.1 * static_cast<double>(klt.num_features_prev()));
+}
+
+TEST_F(KltTrackerTest, PrepareAheadGivesTheSameMatches) {
+  const std::vector<FrameImage> frames = walk(6);
+  KltTracker plain = make({{"min_tracks", 900}}), prepared = make({{"min_tracks", 900}});  // top-ups too
+  prepared.prepare(frames[0]);
+  for (size_t i = 1; i < frames.size(); ++i) {
+    prepared.prepare(frames[i]);
+    const std::vector<PixelMatch> expected = plain.match(frames[i - 1], frames[i]);
+    ASSERT_GE(expected.size(), 300u);
+    expect_identical(prepared.match(frames[i - 1], frames[i]), expected, "step " + std::to_string(i));
+    EXPECT_EQ(prepared.tracks().size(), plain.tracks().size());
+    EXPECT_EQ(prepared.detections_run(), plain.detections_run());
+  }
+  EXPECT_GT(plain.detections_run(), 1u) << "the sequence should exercise top-ups";
+}
+
+TEST_F(KltTrackerTest, PrepareOnAnotherThreadDuringMatchGivesTheSameMatches) {
+  const std::vector<FrameImage> frames = walk(6);
+  KltTracker plain = make(), pipelined = make();
+  pipelined.prepare(frames[0]);
+  pipelined.prepare(frames[1]);
+  for (size_t i = 1; i < frames.size(); ++i) {
+    std::thread ahead;
+    if (i + 1 < frames.size()) ahead = std::thread([&] { pipelined.prepare(frames[i + 1]); });
+    const std::vector<PixelMatch> got = pipelined.match(frames[i - 1], frames[i]);
+    if (ahead.joinable()) ahead.join();
+    expect_identical(got, plain.match(frames[i - 1], frames[i]), "step " + std::to_string(i));
+    EXPECT_EQ(pipelined.tracks().size(), plain.tracks().size());
+  }
+}
+
+TEST_F(KltTrackerTest, AKeyframesTracksAreFollowedIntoEachNewFrame) {
+  const std::vector<FrameImage> frames = walk(5);
+  KltTracker keyframed = make();
+  std::set<std::pair<float, float>> keyframe_corners;
+  for (size_t i = 1; i < frames.size(); ++i) {
+    KltTracker fresh = make();  // detects on K and tracks K -> frame i in one call
+    const std::vector<PixelMatch>& matches = keyframed.match(frames[0], frames[i]);
+    expect_identical(matches, fresh.match(frames[0], frames[i]), "K -> frame " + std::to_string(i));
+    const auto stats = lvo::test::displacement_stats(matches, 1.5 * i, 0.2 * i, 0.3, 1024);
+    EXPECT_GT(stats.fraction(), 0.9) << "K -> frame " << i;
+    EXPECT_GE(stats.total, 300u);
+    for (const PixelMatch& m : matches) {
+      if (i == 1) keyframe_corners.insert({m.prev.x, m.prev.y});
+      else EXPECT_TRUE(keyframe_corners.count({m.prev.x, m.prev.y})) << "prev points are K's corners, " << m.prev;
+    }
+  }
+  EXPECT_EQ(keyframed.detections_run(), 1u) << "K's corners are detected once";
+  // A new keyframe, the last cur: its tracks continue (ages grow), no detection.
+  const FrameImage next = make_frame(20, scene_.render(1.5 * 5, 0.2 * 5, 1.0, 5));
+  const auto stats = lvo::test::displacement_stats(keyframed.match(frames[4], next), 1.5, 0.2, 0.3, 1024);
+  EXPECT_GT(stats.fraction(), 0.9);
+  EXPECT_EQ(keyframed.detections_run(), 1u);
+  for (const Track& t : keyframed.tracks()) EXPECT_EQ(t.age, 2) << "born in K, followed into frame 4, then into next";
+}
+
+TEST_F(KltTrackerTest, PrevNeedNotBeTheLastCur) {
+  const std::vector<FrameImage> frames = walk(5);
+  KltTracker klt = make();
+  klt.match(frames[0], frames[1]);
+  klt.match(frames[1], frames[2]);
+  klt.match(frames[2], frames[3]);
+  const size_t detections = klt.detections_run();
+  // frames[1] is neither the reference (frames[2]) nor the last cur (frames[3]): start on it.
+  KltTracker fresh = make();
+  const std::vector<PixelMatch> matches = klt.match(frames[1], frames[4]);
+  expect_identical(matches, fresh.match(frames[1], frames[4]), "older prev");
+  EXPECT_EQ(klt.detections_run(), detections + 1);
+  EXPECT_GT(lvo::test::displacement_stats(matches, 4.5, 0.6, 0.3, 1024).fraction(), 0.9);
 }
 
 }  // namespace
