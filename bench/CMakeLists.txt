@@ -6,6 +6,7 @@ add_executable(lvo_microbench
   bench_data.cpp
   ouster_bench.cpp
   image_bench.cpp
+  brisk_bench.cpp
   geometry_bench.cpp)
 target_compile_definitions(lvo_microbench PRIVATE LVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(lvo_microbench PRIVATE

@@ -12,7 +12,8 @@ add_library(lvo_frontend_common STATIC
   klt_tracker.cpp
   frontend_params.cpp
   motion_prediction.cpp
-  orb_detection.cpp)
+  orb_detection.cpp
+  brisk_detection.cpp)
 set_target_properties(lvo_frontend_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(lvo_frontend_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lvo_frontend_common

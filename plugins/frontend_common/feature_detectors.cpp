@@ -3,7 +3,42 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <opencv2/imgproc.hpp>
+
+#include "brisk_detection.hpp"
+
 namespace lvo::image {
+
+namespace {
+
+// cv::BRISK with BriskDetector's detection (same keypoints, a fraction of the time) and
+// cv::BRISK's own description (which computes the orientations).
+class FastBrisk final : public cv::Feature2D {
+ public:
+  explicit FastBrisk(const BriskConfig& c)
+      : detector_(c), brisk_(cv::BRISK::create(c.threshold, c.n_octaves, static_cast<float>(c.pattern_scale))) {}
+
+  void detectAndCompute(cv::InputArray image, cv::InputArray mask, std::vector<cv::KeyPoint>& keypoints,
+                        cv::OutputArray descriptors, bool use_provided_keypoints) override {
+    if (!use_provided_keypoints) {
+      cv::Mat grey = image.getMat();
+      if (grey.type() != CV_8UC1) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
+      detector_.detect(grey, mask.getMat(), keypoints);
+      if (!descriptors.needed()) return;
+    }
+    brisk_->detectAndCompute(image, cv::noArray(), keypoints, descriptors, true);
+  }
+  int descriptorSize() const override { return brisk_->descriptorSize(); }
+  int descriptorType() const override { return brisk_->descriptorType(); }
+  int defaultNorm() const override { return brisk_->defaultNorm(); }
+  cv::String getDefaultName() const override { return "lvo.FastBrisk"; }
+
+ private:
+  BriskDetector detector_;
+  cv::Ptr<cv::BRISK> brisk_;
+};
+
+}  // namespace
 
 cv::Ptr<cv::Feature2D> make_orb(const OrbConfig& c, int max_detections) {
   if (c.patch_size_px < 3 || c.n_levels < 1 || c.scale_factor <= 1.0 || c.fast_threshold < 1)
@@ -23,7 +58,7 @@ int orb_band_px(const OrbConfig& c) {
 cv::Ptr<cv::Feature2D> make_brisk(const BriskConfig& c) {
   if (c.threshold < 1 || c.n_octaves < 0 || c.pattern_scale <= 0)
     throw std::invalid_argument("BRISK: threshold >= 1, n_octaves >= 0, pattern_scale > 0");
-  return cv::BRISK::create(c.threshold, c.n_octaves, static_cast<float>(c.pattern_scale));
+  return cv::makePtr<FastBrisk>(c);
 }
 
 int brisk_band_px(const BriskConfig& c) {

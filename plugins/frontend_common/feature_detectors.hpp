@@ -24,6 +24,8 @@ cv::Ptr<cv::Feature2D> make_orb(const OrbConfig& config, int max_detections);
 /// Pixels of support a keypoint needs around it at the coarsest ORB level, in level-0 pixels.
 int orb_band_px(const OrbConfig& config);
 
+/// BRISK: detection by BriskDetector (cv::BRISK's keypoints, without most of its cost; see
+/// brisk_detection.hpp), description by cv::BRISK.
 cv::Ptr<cv::Feature2D> make_brisk(const BriskConfig& config);
 /// Pixels of support a BRISK keypoint of the largest detected scale needs around it.
 int brisk_band_px(const BriskConfig& config);
