@@ -22,77 +22,78 @@ constexpr int kCircle16[16][2] = {{-3, 0}, {-3, -1}, {-2, -2}, {-1, -3}, {0, -3}
                                   {3, 0},  {3, 1},   {2, 2},   {1, 3},   {0, 3},  {-1, 3}, {-2, 2}, {-3, 1}};
 constexpr int kCircle8[8][2] = {{-1, 0}, {-1, -1}, {0, -1}, {1, -1}, {1, 0}, {1, 1}, {0, 1}, {-1, 1}};
 
-// Segment-test score from the circle's saturated differences d[k] = max(p_k - c, 0) (or
-// c - p_k): a corner at b needs an arc of `arc` pixels all with d > b, so the largest such b is
-// (the best arc's smallest d) - 1, and 0 if that is negative.
-template <int N, int Arc>
-int segment_score(const int (&bright)[N], const int (&dark)[N]) {
-  int best = 0;
-  for (int k = 0; k < N; ++k) {
-    int b = 255, d = 255;
-    for (int i = 0; i < Arc; ++i) {
-      b = std::min(b, bright[(k + i) % N]);
-      d = std::min(d, dark[(k + i) % N]);
-    }
-    best = std::max(best, std::max(b, d));
-  }
-  return std::max(best, 1) - 1;
-}
-
-template <int N, int Arc>
-int score_at_pixel(const uchar* p, const int (&offsets)[N]) {
-  int bright[N], dark[N];
-  for (int k = 0; k < N; ++k) {
-    const int v = p[offsets[k]];
-    bright[k] = std::max(v - *p, 0);
-    dark[k] = std::max(*p - v, 0);
-  }
-  return segment_score<N, Arc>(bright, dark);
-}
-
+// Segment-test scores from the circle's saturated differences d[k] = max(p_k - c, 0) (or
+// c - p_k): a corner at b needs an arc of Arc pixels all with d > b, so the largest such b is
+// (the best arc's smallest d) - 1, and 0 if that is negative. The arc minima are built by
+// doubling (Arc - 1 is a power of two: 9 = 8 + 1, 5 = 4 + 1), for one pixel (int) or 16 (SIMD).
+int min_of(int a, int b) { return std::min(a, b); }
+int max_of(int a, int b) { return std::max(a, b); }
 #if CV_SIMD128
-// 16 pixels at once: the smallest d over every 9-arc by doubling (2, 4, 8, then one more).
-cv::v_uint8x16 best_arc_min_16(const cv::v_uint8x16 (&d)[16]) {
-  cv::v_uint8x16 m2[16], m4[16], m8[16];
-  for (int k = 0; k < 16; ++k) m2[k] = cv::v_min(d[k], d[(k + 1) & 15]);
-  for (int k = 0; k < 16; ++k) m4[k] = cv::v_min(m2[k], m2[(k + 2) & 15]);
-  for (int k = 0; k < 16; ++k) m8[k] = cv::v_min(m4[k], m4[(k + 4) & 15]);
-  cv::v_uint8x16 best = cv::v_min(m8[0], d[8]);
-  for (int k = 1; k < 16; ++k) best = cv::v_max(best, cv::v_min(m8[k], d[(k + 8) & 15]));
-  return best;
-}
+cv::v_uint8x16 min_of(const cv::v_uint8x16& a, const cv::v_uint8x16& b) { return cv::v_min(a, b); }
+cv::v_uint8x16 max_of(const cv::v_uint8x16& a, const cv::v_uint8x16& b) { return cv::v_max(a, b); }
 #endif
 
-}  // namespace
+template <int N, int Arc, class V>
+V best_arc_min(const V (&d)[N]) {
+  constexpr int kSpan = Arc - 1;
+  static_assert(kSpan > 0 && (kSpan & (kSpan - 1)) == 0 && Arc <= N, "arc = power of two + 1, within the circle");
+  V m[N];
+  for (int k = 0; k < N; ++k) m[k] = d[k];
+  for (int len = 1; len < kSpan; len *= 2) {
+    V next[N];
+    for (int k = 0; k < N; ++k) next[k] = min_of(m[k], m[(k + len) % N]);
+    for (int k = 0; k < N; ++k) m[k] = next[k];
+  }
+  V best = min_of(m[0], d[kSpan % N]);
+  for (int k = 1; k < N; ++k) best = max_of(best, min_of(m[k], d[(k + kSpan) % N]));
+  return best;
+}
 
-void oast_9_16_scores(const cv::Mat& image, cv::Mat& scores) {
+template <int N, int Arc>
+void segment_scores(const cv::Mat& image, const int (&circle)[N][2], int border_px, cv::Mat& scores) {
   CV_Assert(image.type() == CV_8UC1);
   scores.create(image.size(), CV_8UC1);
   scores.setTo(0);
-  if (image.cols < 7 || image.rows < 7) return;
+  if (image.cols <= 2 * border_px || image.rows <= 2 * border_px) return;
   const int step = static_cast<int>(image.step1());
-  int offsets[16];
-  for (int k = 0; k < 16; ++k) offsets[k] = kCircle16[k][0] + kCircle16[k][1] * step;
-  for (int y = 3; y < image.rows - 3; ++y) {
+  int offsets[N];
+  for (int k = 0; k < N; ++k) offsets[k] = circle[k][0] + circle[k][1] * step;
+  const int x_end = image.cols - border_px;
+  for (int y = border_px; y < image.rows - border_px; ++y) {
     const uchar* row = image.ptr<uchar>(y);
     uchar* out = scores.ptr<uchar>(y);
-    int x = 3;
+    int x = border_px;
 #if CV_SIMD128
     const cv::v_uint8x16 one = cv::v_setall_u8(1);
-    for (; x + 16 <= image.cols - 3; x += 16) {
+    for (; x + 16 <= x_end; x += 16) {
       const cv::v_uint8x16 c = cv::v_load(row + x);
-      cv::v_uint8x16 bright[16], dark[16];
-      for (int k = 0; k < 16; ++k) {
+      cv::v_uint8x16 bright[N], dark[N];
+      for (int k = 0; k < N; ++k) {
         const cv::v_uint8x16 p = cv::v_load(row + x + offsets[k]);
         bright[k] = p - c;  // saturating
         dark[k] = c - p;
       }
-      cv::v_store(out + x, cv::v_max(best_arc_min_16(bright), best_arc_min_16(dark)) - one);
+      cv::v_store(out + x, cv::v_max(best_arc_min<N, Arc>(bright), best_arc_min<N, Arc>(dark)) - one);
     }
 #endif
-    for (; x < image.cols - 3; ++x) out[x] = static_cast<uchar>(score_at_pixel<16, 9>(row + x, offsets));
+    for (; x < x_end; ++x) {
+      const int c = row[x];
+      int bright[N], dark[N];
+      for (int k = 0; k < N; ++k) {
+        const int p = row[x + offsets[k]];
+        bright[k] = std::max(p - c, 0);
+        dark[k] = std::max(c - p, 0);
+      }
+      out[x] = static_cast<uchar>(std::max(std::max(best_arc_min<N, Arc>(bright), best_arc_min<N, Arc>(dark)), 1) - 1);
+    }
   }
 }
+
+}  // namespace
+
+void oast_9_16_scores(const cv::Mat& image, cv::Mat& scores) { segment_scores<16, 9>(image, kCircle16, 3, scores); }
+
+void agast_5_8_scores(const cv::Mat& image, cv::Mat& scores) { segment_scores<8, 5>(image, kCircle8, 2, scores); }
 
 namespace {
 
@@ -119,15 +120,6 @@ int score_lookup(BriskLayer& l, float xf, float yf, int threshold) {
   const float s01 = static_cast<float>(score_lookup(l, x, y + 1, threshold));
   const float s11 = static_cast<float>(score_lookup(l, x + 1, y + 1, threshold));
   return static_cast<uchar>(rx * ry * s00 + rx1 * ry * s10 + rx * ry1 * s01 + rx1 * ry1 * s11);
-}
-
-// getAgastScore_5_8(x, y, 1): the AGAST 5-8 score, never cached.
-int score_5_8(const BriskLayer& l, int x, int y) {
-  if (x < 2 || y < 2 || x >= l.image.cols - 2 || y >= l.image.rows - 2) return 0;
-  const int step = static_cast<int>(l.image.step1());
-  int offsets[8];
-  for (int k = 0; k < 8; ++k) offsets[k] = kCircle8[k][0] + kCircle8[k][1] * step;
-  return score_at_pixel<8, 5>(l.image.ptr<uchar>(y) + x, offsets);
 }
 
 // The 3x3 scores around (x, y), s[column][row] as cv::BRISK names them (s_0_0 = top left).
@@ -506,7 +498,7 @@ class ScaleSpace {
 
     float dx_below = 0.0f, dy_below = 0.0f, below = 0.0f;
     if (layer == 0) {  // no layer below: guess it from the AGAST 5-8 scores
-      const Patch p58 = patch_around(x_layer, y_layer, [&](int xx, int yy) { return score_5_8(l, xx, yy); });
+      const Patch p58 = patch_around(x_layer, y_layer, [&](int xx, int yy) { return static_cast<int>(l.score_5_8(yy, xx)); });
       int max_58 = 0;
       for (const auto& column : p58.s)
         for (int s : column) max_58 = std::max(max_58, s);
@@ -631,6 +623,7 @@ void BriskDetector::detect(const cv::Mat& image, const cv::Mat& mask, std::vecto
       l.offset = 0.5f * l.scale - 0.5f;
     }
     oast_9_16_scores(l.image, l.score);
+    if (i == 0 && n_layers > 1) agast_5_8_scores(l.image, l.score_5_8);
     // cv::BRISK's cache starts with the scores of the corners (AGAST at the threshold) of
     // every layer before any is refined.
     cv::threshold(l.score, l.cache, config_.threshold - 1, 0, cv::THRESH_TOZERO);

@@ -30,11 +30,16 @@ namespace lvo::image {
 /// pixels of the border). A pixel is an AGAST OAST 9-16 corner at threshold t iff its score >= t.
 void oast_9_16_scores(const cv::Mat& image, cv::Mat& scores);
 
+/// The same for AGAST 5-8 (arcs of 5 on the radius-1 circle of 8; 0 within 2 pixels of the
+/// border). cv::BRISK uses it at octave 0 in place of the missing layer below.
+void agast_5_8_scores(const cv::Mat& image, cv::Mat& scores);
+
 /// One layer of the BRISK scale space (the detector's working state, reused across calls).
 struct BriskLayer {
   cv::Mat image;          ///< CV_8U
   cv::Mat_<uchar> score;  ///< exact OAST 9-16 score of each pixel
   cv::Mat_<uchar> cache;  ///< cv::BRISK's lazily filled score cache as it would be now
+  cv::Mat_<uchar> score_5_8;  ///< AGAST 5-8 score of each pixel (layer 0 of a multi-layer space only)
   float scale = 1.0f;     ///< layer pixel x -> image pixel x * scale + offset
   float offset = 0.0f;
 };

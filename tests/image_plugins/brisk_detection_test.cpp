@@ -69,33 +69,46 @@ void expect_cv_brisk_keypoints(const PaddedFrame& f, const BriskConfig& c, size_
   EXPECT_EQ(cv::norm(descriptors, cv_descriptors, cv::NORM_HAMMING), 0.0);
 }
 
-TEST(BriskDetection, OastScoreIsTheLargestThresholdAtWhichAgastFindsTheCorner) {
-  // AGAST at threshold t finds exactly the pixels whose score is >= t, with that score as the
-  // response: over all t this pins every pixel's score.
+// AGAST at threshold t finds exactly the pixels whose score is >= t, with that score as the
+// response: over all t this pins every pixel's score. Only pixels at least `border_px` inside
+// are compared (cv::BRISK ignores AGAST 5-8 scores within 2 pixels of the border).
+void expect_scores_of_agast(cv::AgastFeatureDetector::DetectorType type, void (*scores_of)(const cv::Mat&, cv::Mat&),
+                            int border_px) {
   lvo::test::SyntheticScene scene({160, 48, 40.0, 3});
   cv::Mat image = scene.render(0.3, 0.1, 6.0, 11);
   cv::Mat noise(image.size(), CV_8UC1);
   cv::randu(noise, 0, 256);
-  image(cv::Rect(0, 0, 40, 48)) = noise(cv::Rect(0, 0, 40, 48)) * 1.0;  // every score occurs
+  noise(cv::Rect(0, 0, 40, 48)).copyTo(image(cv::Rect(0, 0, 40, 48)));  // every score occurs
   cv::Mat scores;
-  oast_9_16_scores(image, scores);
+  scores_of(image, scores);
+  const cv::Rect inside(border_px, border_px, image.cols - 2 * border_px, image.rows - 2 * border_px);
   double max_score = 0;
   cv::minMaxLoc(scores, nullptr, &max_score);
   EXPECT_GT(max_score, 100);
+  EXPECT_EQ(cv::countNonZero(scores) - cv::countNonZero(scores(inside)), 0) << "scores on the border";
   for (int t = 1; t <= 254; ++t) {
     std::vector<cv::KeyPoint> corners;
-    cv::AgastFeatureDetector::create(t, false, cv::AgastFeatureDetector::OAST_9_16)->detect(image, corners);
+    cv::AgastFeatureDetector::create(t, false, type)->detect(image, corners);
     cv::Mat found = cv::Mat::zeros(image.size(), CV_8UC1);
     for (const cv::KeyPoint& k : corners) {
-      const int x = static_cast<int>(k.pt.x), y = static_cast<int>(k.pt.y);
-      ASSERT_EQ(k.response, scores.at<uchar>(y, x)) << "t " << t << " at " << x << "," << y;
-      found.at<uchar>(y, x) = 255;
+      const cv::Point p(static_cast<int>(k.pt.x), static_cast<int>(k.pt.y));
+      if (!inside.contains(p)) continue;
+      ASSERT_EQ(k.response, scores.at<uchar>(p)) << "t " << t << " at " << p;
+      found.at<uchar>(p) = 255;
     }
     cv::Mat expected;
     cv::threshold(scores, expected, t - 1, 255, cv::THRESH_BINARY);
-    ASSERT_EQ(cv::countNonZero(found != expected), 0) << "t " << t;
+    ASSERT_EQ(cv::countNonZero(found(inside) != expected(inside)), 0) << "t " << t;
     if (corners.empty()) break;
   }
+}
+
+TEST(BriskDetection, OastScoreIsTheLargestThresholdAtWhichAgastFindsTheCorner) {
+  expect_scores_of_agast(cv::AgastFeatureDetector::OAST_9_16, oast_9_16_scores, 3);
+}
+
+TEST(BriskDetection, Agast58ScoreIsTheLargestThresholdAtWhichAgastFindsTheCorner) {
+  expect_scores_of_agast(cv::AgastFeatureDetector::AGAST_5_8, agast_5_8_scores, 2);
 }
 
 TEST(BriskDetection, BorderIsTheOneCvBriskComputeApplies) {
