@@ -69,7 +69,7 @@ DescriptorFrontend::DescriptorFrontend(cv::Ptr<cv::Feature2D> detector, int band
 void DescriptorFrontend::reset() {
   cache_.clear();
   matches_.clear();
-  num_prev_ = num_cur_ = frames_detected_ = 0;
+  num_prev_ = num_cur_ = frames_detected_ = frames_described_ = 0;
 }
 
 const std::vector<PixelMatch>& DescriptorFrontend::match(const FrameImage& prev, const FrameImage& cur,
@@ -86,25 +86,34 @@ const std::vector<PixelMatch>& DescriptorFrontend::match(const FrameImage& prev,
   return matches_;
 }
 
+// Detection only: it is about 2/3 of the per-frame work, so the projecting thread detecting
+// scan k+1 and the matching thread describing scan k's keypoints and matching take about as
+// long each (describing on the projecting thread too would leave the matching thread idle).
 void DescriptorFrontend::prepare(const FrameImage& frame) {
-  cache_.prepare(frame, [this](const FrameImage& f) { return describe(f); });
+  cache_.prepare(frame, [this](const FrameImage& f) { return detect(f); });
 }
 
 FeatureSet DescriptorFrontend::detect_and_describe(const FrameImage& frame) {
-  return cache_.get(frame, [this](const FrameImage& f) { return describe(f); })->features;
+  const Detected d = cache_.get(frame, [this](const FrameImage& f) { return detect(f); });
+  return d->described ? d->features : describe(*d).features;
 }
 
 DescriptorFrontend::Described DescriptorFrontend::described(const FrameImage& frame) {
   const auto t0 = std::chrono::steady_clock::now();
   bool computed = false;
-  Described d = cache_.get(frame, [this](const FrameImage& f) { return describe(f); }, &computed);
+  Detected d = cache_.get(frame, [this](const FrameImage& f) { return detect(f); }, &computed);
+  if (!d->described) {
+    d = std::make_shared<const FeatureFrame>(describe(*d));
+    computed = true;
+    ++frames_described_;
+  }
   if (computed) detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return d;
 }
 
-DescriptorFrontend::DescribedFrame DescriptorFrontend::describe(const FrameImage& frame) {
+DescriptorFrontend::FeatureFrame DescriptorFrontend::detect(const FrameImage& frame) {
   ++frames_detected_;
-  DescribedFrame out;
+  FeatureFrame out;
   out.id = frame.id;
   out.width = out.padded.width = frame.image.cols;
   out.height = out.padded.height = frame.image.rows;
@@ -124,15 +133,25 @@ DescriptorFrontend::DescribedFrame DescriptorFrontend::describe(const FrameImage
   //    positions (BRISK) may have moved a point off the pixel the mask allowed.
   for (cv::KeyPoint& k : detected) k.pt = padded.to_original(k.pt);
   std::erase_if(detected, [&](const cv::KeyPoint& k) { return !usable_at(pickable, k.pt); });
-  std::vector<cv::KeyPoint> kept;
   for (int i : bucket_select(detected, frame.image.size(), config_.bucket_cell_px, config_.max_features))
-    kept.push_back(detected[static_cast<size_t>(i)]);
-  // 3. Describe on the padded image, so patches at the seam see the other side of it.
-  for (cv::KeyPoint& k : kept) k.pt = padded.to_padded(k.pt);
-  detector_->compute(padded.image, kept, out.features.descriptors);
-  for (cv::KeyPoint& k : kept) k.pt = padded.to_original(k.pt);
-  out.features.keypoints = std::move(kept);
+    out.features.keypoints.push_back(detected[static_cast<size_t>(i)]);
   out.padded.pick_mask.release();  // detection only; the entry may stay cached for many calls
+  return out;
+}
+
+// Only match() describes (one thread), and detector_ is not what detect() uses when detect_ is
+// given; cv::ORB / cv::BRISK keep no state between calls, so this may overlap a detect().
+DescriptorFrontend::FeatureFrame DescriptorFrontend::describe(const FeatureFrame& detected) const {
+  FeatureFrame out = detected;  // the image is shared (cv::Mat), never written
+  out.described = true;
+  if (out.padded.image.empty()) return out;
+  // 3. Describe on the padded image, so patches at the seam see the other side of it. The
+  //    describer may drop keypoints (too close to the border for its patch).
+  std::vector<cv::KeyPoint> kept = detected.features.keypoints;
+  for (cv::KeyPoint& k : kept) k.pt = out.padded.to_padded(k.pt);
+  detector_->compute(out.padded.image, kept, out.features.descriptors);
+  for (cv::KeyPoint& k : kept) k.pt = out.padded.to_original(k.pt);
+  out.features.keypoints = std::move(kept);
   if (config_.subpixel) build_lk_pyramid(out.padded.image, out.lk_pyramid);
   return out;
 }

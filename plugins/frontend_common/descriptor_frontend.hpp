@@ -1,9 +1,9 @@
 #pragma once
 // The orb / brisk frontend: detect on valid pixels of a wrap-padded image, bucket, describe,
-// match. Per-frame features live in a FrameCache under frame_id: prepare() fills it ahead of
-// match() (maybe on another thread), and the reference frame stays cached while it is prev, so
-// with keyframes (K,f1), (K,f2), ... and without them (f1,f2), (f2,f3), ... every frame is
-// detected once.
+// match. Per-frame features live in a FrameCache under frame_id: prepare() detects ahead of
+// match() (maybe on another thread), match() describes a frame the first time it sees it, and
+// the reference frame stays cached while it is prev, so with keyframes (K,f1), (K,f2), ... and
+// without them (f1,f2), (f2,f3), ... every frame is detected and described once.
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -42,7 +42,7 @@ class DescriptorFrontend {
   /// its predicted position only. prev may be any frame (a keyframe, the last cur, another).
   const std::vector<PixelMatch>& match(const FrameImage& prev, const FrameImage& cur,
                                        const MotionPrediction& prediction = {});
-  /// Detects and describes `frame` for a later match(); may run concurrently with match().
+  /// Detects `frame`'s keypoints for a later match(); may run concurrently with match().
   void prepare(const FrameImage& frame);
   void reset();
 
@@ -54,31 +54,37 @@ class DescriptorFrontend {
   /// How many frames went through the detector since construction/reset (cache diagnostics;
   /// read it while no prepare() runs).
   size_t frames_detected() const { return frames_detected_; }
+  /// How many frames match() described since construction/reset (each once, however often it is prev).
+  size_t frames_described() const { return frames_described_; }
   /// Frames the cache holds (reference, last cur, prepared ahead).
   size_t frames_cached() const { return cache_.size(); }
-  /// Milliseconds the last match() spent detecting and describing (0 when both frames were cached).
+  /// Milliseconds the last match() spent detecting and describing (0 when both frames were
+  /// described before; describing a prepared cur is the usual part).
   double detect_ms() const { return detect_ms_; }
 
  private:
-  struct DescribedFrame {
+  struct FeatureFrame {
     uint64_t id = 0;
     int width = 0, height = 0;
-    FeatureSet features;
-    PaddedFrame padded;               // image kept for the sub-pixel refinement of matches
+    bool described = false;           // descriptors (and the pyramid) computed
+    FeatureSet features;              // keypoints from detection; descriptors once described
+    PaddedFrame padded;               // image kept for describing and the sub-pixel refinement
     std::vector<cv::Mat> lk_pyramid;  // of padded.image, for the refinement (empty without it)
   };
-  using Described = FrameCache<DescribedFrame>::Ptr;
+  using Detected = FrameCache<FeatureFrame>::Ptr;
+  using Described = Detected;  // described == true
   Described described(const FrameImage& frame);  // cached, or computed and timed
-  DescribedFrame describe(const FrameImage& frame);  // runs under the cache's compute lock
+  FeatureFrame detect(const FrameImage& frame);  // runs under the cache's compute lock
+  FeatureFrame describe(const FeatureFrame& detected) const;
 
   cv::Ptr<cv::Feature2D> detector_;
   DetectFn detect_;
   int band_px_;
   DescriptorFrontendConfig config_;
-  FrameCache<DescribedFrame> cache_;
+  FrameCache<FeatureFrame> cache_;
   std::vector<PixelMatch> matches_;
-  size_t num_prev_ = 0, num_cur_ = 0;
-  size_t frames_detected_ = 0;  // written by describe() only (serialized)
+  size_t num_prev_ = 0, num_cur_ = 0, frames_described_ = 0;
+  size_t frames_detected_ = 0;  // written by detect() only (serialized)
   double detect_ms_ = 0;
 };
 

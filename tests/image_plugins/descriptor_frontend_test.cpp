@@ -143,10 +143,11 @@ TEST_P(DescriptorFrontendTest, PrepareAheadGivesTheSameMatchesAndDetectsEachFram
     expect_identical(prepared.match(frames[i - 1], frames[i]), expected, "step " + std::to_string(i));
     EXPECT_EQ(prepared.num_features_prev(), plain.num_features_prev());
     EXPECT_EQ(prepared.num_features_cur(), plain.num_features_cur());
-    EXPECT_EQ(prepared.detect_ms(), 0.0) << "both frames were prepared";
   }
   EXPECT_EQ(prepared.frames_detected(), frames.size());
+  EXPECT_EQ(prepared.frames_described(), frames.size());
   EXPECT_EQ(plain.frames_detected(), frames.size());
+  EXPECT_EQ(plain.frames_described(), frames.size());
 }
 
 TEST_P(DescriptorFrontendTest, PrepareOnAnotherThreadDuringMatchGivesTheSameMatches) {
@@ -185,11 +186,13 @@ TEST_P(DescriptorFrontendTest, AKeyframeIsDetectedOnceAndMatchedToEachNewFrame) 
     EXPECT_GT(lvo::test::displacement_stats(matches, 2.5 * i, 0.2 * i, 1.0, 1024).fraction(), 0.9) << i;
   }
   EXPECT_EQ(keyframed.frames_detected(), frames.size()) << "K once, each cur once";
+  EXPECT_EQ(keyframed.frames_described(), frames.size()) << "K once, each cur once";
   // The last cur becomes the keyframe: no detection either.
   const FrameImage next = make_frame(20, scene_.render(2.5 * 5, 0.2 * 5, 1.0, 5));
   keyframed.prepare(next);
   keyframed.match(frames[4], next);
   EXPECT_EQ(keyframed.frames_detected(), frames.size() + 1);
+  EXPECT_EQ(keyframed.frames_described(), frames.size() + 1);
 }
 
 TEST_P(DescriptorFrontendTest, PrevNeedNotBeTheLastCur) {
