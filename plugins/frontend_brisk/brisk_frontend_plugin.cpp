@@ -1,5 +1,6 @@
 // Frontend "brisk": AGAST corners in a scale space, BRISK binary descriptors, Hamming matching.
-// Detection runs on a wrap-padded image so corners at the 360-degree seam are found and matched.
+// Detection runs on a wrap-padded image so corners at the 360-degree seam are found and matched;
+// it is BriskDetector's (cv::BRISK's keypoints at a fraction of the cost, brisk_detection.hpp).
 #include <vector>
 
 #include "frontend_params.hpp"
@@ -12,7 +13,7 @@ using namespace lvo::image;
 class BriskFrontend final : public lvo::sdk::FeatureFrontend {
  public:
   static constexpr const char* kName = "brisk";
-  static constexpr const char* kVersion = "1.1.0";
+  static constexpr const char* kVersion = "1.1.1";  // 1.1.1: faster detection, same keypoints
   static constexpr const char* kDescription =
       "BRISK features on valid pixels, grid-bucketed, Hamming kNN + ratio test / cross-check; seam-aware.";
   static std::vector<lvo::sdk::ParamSpec> parameters() { return brisk_param_specs(); }
