@@ -3,7 +3,8 @@
 // optional robust Levenberg-Marquardt refinement. The math lives in lvo_geometry_common.
 //
 // T_prev_cur_init is not used: the closed form is the global least-squares optimum and the
-// refinement starts from it.
+// refinement starts from it. When the host deskews the scans and gives the points' firing times,
+// the step is refined together with the current sweep's velocity (sweep_velocity_refine.hpp).
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -15,6 +16,7 @@
 #include "lvo/geometry/umeyama.hpp"
 #include "lvo/sdk/eigen.hpp"
 #include "lvo/sdk/plugin.hpp"
+#include "sweep_velocity_refine.hpp"
 
 namespace {
 
@@ -41,11 +43,25 @@ class UmeyamaSolver final : public lvo::sdk::PoseSolver {
         ParamSpec::String("robust_kernel", "huber", "none|huber|cauchy", "Kernel of the refinement."),
         ParamSpec::Double("robust_scale_m", 0.1, 1e-6, 100.0, "m",
                           "Residual norm where the kernel stops being quadratic; about the inlier noise."),
+        ParamSpec::Bool("continuous_time", true,
+                        "With runner.deskew: also estimate the sensor's velocity during the current sweep from the "
+                        "points' firing times (a hand-held sensor's pitch and roll change within one sweep)."),
+        ParamSpec::Double("sweep_point_sigma_m", 0.03, 1e-4, 10.0, "m",
+                          "Continuous-time fit: correspondence noise (Huber threshold)."),
+        ParamSpec::Double("sweep_prior_deg_per_s", 30.0, 0.01, 1e4, "deg/s",
+                          "Continuous-time fit: how far the sweep's angular velocity may leave the host's guess without evidence."),
     };
   }
 
   explicit UmeyamaSolver(const lvo::sdk::Params& params)
-      : use_weights_(params.get_bool("use_weights")), limits_(limits_from(params)), refine_(refine_from(params)) {}
+      : use_weights_(params.get_bool("use_weights")),
+        continuous_time_(params.get_bool("continuous_time")),
+        limits_(limits_from(params)),
+        refine_(refine_from(params)) {
+    sweep_.point_sigma_m = params.get_double("sweep_point_sigma_m");
+    sweep_.prior_sigma_angular_rad_per_s = params.get_double("sweep_prior_deg_per_s") * M_PI / 180.0;
+    sweep_.use_weights = use_weights_;
+  }
 
   void solve(const lvo_solve_input& input, lvo_pose_out& out) override {
     check_input(input);
@@ -58,8 +74,28 @@ class UmeyamaSolver final : public lvo::sdk::PoseSolver {
       throw lvo::sdk::InsufficientData("umeyama: " + *reason);
     lvo::geometry::RigidMotion T = fit.T_prev_cur;
     if (refine_.max_iterations > 0) T = lvo::geometry::refine_levenberg_marquardt(pairs, subset_, T, refine_);
-    lvo::sdk::to_array(T.matrix(), out.T_prev_cur);
     out.rmse_m = lvo::geometry::rmse_m(pairs, subset_, T);
+    const bool has_times = LVO_HAS_FIELD(&input, lvo_solve_input, time_cur_s) && input.time_cur_s != nullptr;
+    if (continuous_time_ && has_times && LVO_HAS_FIELD(&out, lvo_pose_out, sweep_velocity_correction)) {
+      const Eigen::Vector3d applied_angular(input.deskew_velocity_cur[0], input.deskew_velocity_cur[1],
+                                            input.deskew_velocity_cur[2]);
+      const Eigen::Vector3d applied_linear(input.deskew_velocity_cur[3], input.deskew_velocity_cur[4],
+                                           input.deskew_velocity_cur[5]);
+      const auto fit_ct = lvo::geometry::refine_with_sweep_velocity(
+          pairs, subset_, std::span<const double>(input.time_cur_s, input.count), applied_angular, applied_linear, T,
+          sweep_);
+      if (fit_ct.T_prev_cur.matrix().allFinite() && fit_ct.angular_correction_rad_per_s.allFinite() &&
+          fit_ct.linear_correction_m_per_s.allFinite()) {
+        T = fit_ct.T_prev_cur;
+        out.rmse_m = fit_ct.rmse_m;
+        out.has_sweep_velocity = 1;
+        for (int k = 0; k < 3; ++k) {
+          out.sweep_velocity_correction[k] = fit_ct.angular_correction_rad_per_s[k];
+          out.sweep_velocity_correction[3 + k] = fit_ct.linear_correction_m_per_s[k];
+        }
+      }
+    }
+    lvo::sdk::to_array(T.matrix(), out.T_prev_cur);
   }
 
  private:
@@ -110,6 +146,8 @@ class UmeyamaSolver final : public lvo::sdk::PoseSolver {
   }
 
   bool use_weights_;
+  bool continuous_time_;
+  lvo::geometry::SweepRefineOptions sweep_;
   lvo::geometry::DegeneracyLimits limits_;
   lvo::geometry::RefineOptions refine_;
   lvo::geometry::AbiPointBuffer points_;

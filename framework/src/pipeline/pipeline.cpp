@@ -9,6 +9,8 @@
 #include <cstring>
 #include <mutex>
 
+#include <spdlog/spdlog.h>
+
 #include <Eigen/Geometry>
 
 #include "graph/params.hpp"
@@ -110,7 +112,14 @@ struct Pipeline::Impl {
   Eigen::Matrix4d T_ref_last = Eigen::Matrix4d::Identity();  // pose of the last scan in the reference frame
   bool last_becomes_reference = true;                // decided at the end of each step
   std::vector<std::shared_ptr<LidarScan>> deskew_buffers;  // recycled once nobody else holds them
+  // Deskew bookkeeping (deskew.hpp). Scan-to-scan correspondences only see how the two scans'
+  // sweep velocities DIFFER (bending both scans alike barely changes how they fit), so the
+  // level is anchored by the step motion: the reference's sweep spans the time from it to the
+  // next scan, so its velocity is that step's motion over dt.
   std::optional<SweepVelocity> velocity_last;        // estimated sweep velocity of the last scan
+  SweepVelocity velocity_last_applied;               // what scan_last's xyz were deskewed with
+  SweepVelocity velocity_ref_applied;                // what scan_ref's xyz were deskewed with
+  std::optional<SweepVelocity> velocity_ref_anchor;  // step motion from the reference to the scan after it
   SweepVelocity velocity_cur_applied;                // what this step's scan was deskewed with
   std::optional<SweepVelocity> sweep_correction;     // the solver's continuous-time estimate, this step
   uint64_t next_frame_id = 1;  // only project() touches it
@@ -343,8 +352,11 @@ struct Pipeline::Impl {
     r.times.detect_ms = in.prepare_ms;
 
     // The last scan becomes the reference, or the keyframe stays.
-    if (last_becomes_reference && scan_last) {
+    const bool consecutive = last_becomes_reference && scan_last;  // the reference is the previous scan
+    if (consecutive) {
       scan_ref = scan_last;
+      velocity_ref_applied = velocity_last_applied;
+      velocity_ref_anchor.reset();
       T_ref_last = Eigen::Matrix4d::Identity();
     }
     r.has_step = scan_ref != nullptr;
@@ -355,7 +367,7 @@ struct Pipeline::Impl {
     std::optional<SweepVelocity> velocity_guess = velocity_last;
     if (!velocity_guess && prediction && dt_s > 0.0) velocity_guess = velocity_of_step(*prediction, dt_s);
     const std::shared_ptr<const LidarScan> cur = deskewed(in.scan, velocity_guess, r);
-    if (r.deskewed) velocity_cur_applied = *velocity_guess;
+    velocity_cur_applied = r.deskewed ? *velocity_guess : SweepVelocity{};
     sweep_correction.reset();
     const LidarScan& scan = *cur;
 
@@ -422,22 +434,27 @@ struct Pipeline::Impl {
     }
 
     last_becomes_reference = becomes_reference(r, T_ref_cur);
-    // This scan's sweep velocity: the solver's continuous-time estimate, else the step's motion.
+    // This scan's sweep velocity: the solver's continuous-time estimate (anchored), else the step's motion.
+    if (r.ok && consecutive && dt_s > 0.0) velocity_ref_anchor = velocity_of_step(r.T_prev_cur, dt_s);
     velocity_last.reset();
-    if (r.ok && sweep_correction) {
+    if (r.ok && sweep_correction && velocity_ref_anchor) {
       SweepVelocity v = velocity_cur_applied;
-      v.angular_rad_per_s += sweep_correction->angular_rad_per_s;
-      v.linear_m_per_s += sweep_correction->linear_m_per_s;
+      v.angular_rad_per_s += sweep_correction->angular_rad_per_s + velocity_ref_anchor->angular_rad_per_s -
+                             velocity_ref_applied.angular_rad_per_s;
+      v.linear_m_per_s += sweep_correction->linear_m_per_s + velocity_ref_anchor->linear_m_per_s -
+                          velocity_ref_applied.linear_m_per_s;
       velocity_last = v;
     } else if (r.ok && dt_s > 0.0) {
       velocity_last = velocity_of_step(r.T_prev_cur, dt_s);
     } else if (r.deskewed) {
       velocity_last = velocity_cur_applied;
     }
-    if (last_becomes_reference && r.ok && r.deskewed)
+    scan_last = cur;
+    velocity_last_applied = velocity_cur_applied;
+    if (last_becomes_reference && r.ok && r.deskewed) {
       scan_last = deskewed(in.scan, velocity_last, r);  // the estimate beats the guess it was deskewed with
-    else
-      scan_last = cur;
+      velocity_last_applied = *velocity_last;
+    }
     T_ref_last = T_ref_cur;
     r.new_keyframe = last_becomes_reference;
     in.scan.reset();
@@ -484,6 +501,8 @@ void Pipeline::reset() {
   impl_->T_ref_last = Eigen::Matrix4d::Identity();
   impl_->last_becomes_reference = true;
   impl_->velocity_last.reset();
+  impl_->velocity_last_applied = impl_->velocity_ref_applied = SweepVelocity{};
+  impl_->velocity_ref_anchor.reset();
   for (NodeState& s : impl_->nodes) {
     s.frame_prev.invalidate();  // keeps the pixel buffers for the next sequence
     s.frame_cur.invalidate();
