@@ -59,9 +59,9 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
   if (o.threads < 1 || o.threads > 2) throw InputError("bench: --threads must be 1 or 2");
   if (o.repeat < 1) throw InputError("bench: --repeat must be >= 1");
   // Single-thread figures must be single thread: OpenCV's pool (shared by the plugins, which
-  // load the same libopencv_core) runs its parallel loops inline with 1 thread. With 2, the
-  // stages use the pool too (LK over points, the ORB detector's bands): the thread budget is
-  // the pipelined runner's second thread plus OpenCV's. Results do not depend on it.
+  // load the same libopencv_core) runs its parallel loops inline with 1 thread. With 2 (as
+  // `lvo run --threads 2`), the stages use the pool too (LK over points, the ORB detector's
+  // bands), so the core the other pipeline stage leaves idle is used. Results do not depend on it.
   cv::setNumThreads(o.threads);
 
   BenchResult r;
@@ -101,8 +101,13 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
   Odometry odometry(config);
   const double cpu0 = cpu_seconds();
   const auto t0 = Clock::now();
+  // CPU time of each stage on its own thread: how balanced the two pipeline stages are, a
+  // figure the machine's load hardly changes (wall-clock speedups it does).
+  double produce_cpu_s = 0, consume_cpu_s = 0;
   const std::function<void(ProjectedScan&&)> consume = [&](ProjectedScan&& projected) {
+    const double c0 = thread_cpu_seconds();
     const ScanRecord rec = odometry.finish(std::move(projected));
+    consume_cpu_s += thread_cpu_seconds() - c0;
     ++r.scans;
     if (rec.status == "fallback") ++r.fallbacks;
     if (!rec.step.has_step) return;
@@ -126,18 +131,24 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
       uint64_t n = 0;
       run_two_stage<ProjectedScan>(o.threads, [&]() -> std::optional<ProjectedScan> {
         if (o.max_scans != 0 && n >= o.max_scans) return std::nullopt;
+        const double c0 = thread_cpu_seconds();
         const auto td = Clock::now();
         std::optional<LidarScan> scan = source->next();
         if (!scan) return std::nullopt;
         ++n;
         samples.decode.push_back(std::chrono::duration<double, std::milli>(Clock::now() - td).count());
-        return odometry.prepare(std::make_shared<const LidarScan>(std::move(*scan)));
+        ProjectedScan projected = odometry.prepare(std::make_shared<const LidarScan>(std::move(*scan)));
+        produce_cpu_s += thread_cpu_seconds() - c0;
+        return projected;
       }, consume);
     } else {
       size_t next = 0;
       run_two_stage<ProjectedScan>(o.threads, [&]() -> std::optional<ProjectedScan> {
         if (next >= scans.size()) return std::nullopt;
-        return odometry.prepare(scans[next++]);
+        const double c0 = thread_cpu_seconds();
+        ProjectedScan projected = odometry.prepare(scans[next++]);
+        produce_cpu_s += thread_cpu_seconds() - c0;
+        return projected;
       }, consume);
     }
     if (pass == 0) r.rss_after_first_pass_mb = rss_mb();
@@ -148,6 +159,13 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   r.cpu_s = cpu_seconds() - cpu0;
   if (r.scans == 0) throw InputError(o.input_path + ": no complete scan in the input");
+  {
+    const double n = static_cast<double>(r.scans), p = 1e3 * produce_cpu_s / n, c = 1e3 * consume_cpu_s / n;
+    const double others = std::max(0.0, 1e3 * r.cpu_s / n - p - c);
+    spdlog::info("CPU ms per scan: produce {:.3f} (decode/project/prepare), consume {:.3f} (the rest), other threads {:.3f}; "
+                 "two stages at most {:.2f}x one",
+                 p, c, others, (p + c + others) / std::max({p, c, 1e-9}));
+  }
   r.scans_per_s = r.wall_s > 0 ? static_cast<double>(r.scans) / r.wall_s : 0.0;
   r.rss_end_mb = rss_mb();
   r.peak_rss_mb = peak_rss_mb();

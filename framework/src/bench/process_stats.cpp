@@ -5,6 +5,7 @@
 #include <thread>
 
 #include <sys/resource.h>
+#include <time.h>
 
 namespace lvo::bench {
 
@@ -59,6 +60,12 @@ double loadavg_1min() {
 std::string machine_description() {
   return first_value("/proc/cpuinfo", "model name", ':') + ", " + std::to_string(std::thread::hardware_concurrency()) +
          " CPUs, " + first_value("/etc/os-release", "PRETTY_NAME", '=');
+}
+
+double thread_cpu_seconds() {
+  timespec t{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t) != 0) return 0;
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 }  // namespace lvo::bench

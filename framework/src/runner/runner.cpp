@@ -1,9 +1,11 @@
 #include "lvo/runner/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 
+#include <opencv2/core.hpp>
 #include <spdlog/spdlog.h>
 
 #include "lvo/errors.hpp"
@@ -62,7 +64,11 @@ RunSummary run_odometry(const PipelineConfig& config, const RunOptions& options)
   std::optional<VoxelMap> map;
   if (!options.map_path.empty()) map.emplace(options.map_voxel_m, options.map_max_points);
 
-  // threads >= 2: decode and projection of scan k+1 overlap the rest of scan k (same results).
+  // threads >= 2: decode, projection and the frontends' per-frame detection (prepare) of scan
+  // k+1 overlap the rest of scan k (same results). OpenCV's pool gets the same budget, as in
+  // `lvo bench`: --threads 1 is one core; with 2, the parallel loops of whichever stage is
+  // running (ORB's FAST bands, LK over points) take the core the other stage leaves idle.
+  cv::setNumThreads(std::max(1, options.threads));
   Odometry& odometry = *odometry_ptr;
   uint64_t produced = 0;
   const std::function<std::optional<ProjectedScan>()> produce = [&]() -> std::optional<ProjectedScan> {
