@@ -1,4 +1,5 @@
 // The CLI as users run it: exit codes 0 / 2 (usage, config) / 3 (input), files written.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -107,20 +108,33 @@ TEST(Cli, RunOnTheRealThreeScanRecordingWritesThreePoses) {
   EXPECT_FALSE(fs::exists(out / "map.ply.tmp"));
 }
 
+// With --threads 2 the frontends detect (prepare) on the projecting thread while the previous
+// scan is matched; keyframes keep one reference for several scans. Nothing may change a digit.
 TEST(Cli, TwoThreadsWriteTheSameTrajectoryAsOne) {
   LVO_REQUIRE_OUSTER_DATA(data);
   lvo::test::TempDir dir;
-  std::string tum[2];
-  for (int threads = 1; threads <= 2; ++threads) {
-    fs::path out = dir.path() / "threads_";
-    out += std::to_string(threads);
-    const auto r = run_lvo({"run", "-c", config("orb_ambient.yaml"), "-i", (data / "pcaps/OS-1-128_v2.3.0_1024x10_lb_n3.pcap").string(),
-                            "-m", (data / "pcaps/OS-1-128_v2.3.0_1024x10.json").string(), "-o", out.string(), "--threads",
-                            std::to_string(threads)});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    tum[threads - 1] = lvo::test::read_text((out / "trajectory.tum").string());
+  std::vector<std::string> configs = {config("orb_ambient.yaml"), config("default.yaml"), config("brisk_ambient.yaml")};
+  for (const char* name : {"orb_ambient.yaml", "default.yaml"}) {  // the same with keyframes
+    const fs::path keyframed = dir.path() / (std::string("keyframes_") + name);
+    std::ofstream(keyframed) << lvo::test::read_text(config(name)) << "\n  keyframes: true\n";
+    configs.push_back(keyframed.string());
   }
-  EXPECT_FALSE(tum[0].empty());
-  EXPECT_EQ(tum[0], tum[1]);
+  std::vector<std::string> one_thread;  // trajectories, in the order of configs
+  for (const std::string& cfg : configs) {
+    std::string tum[2];
+    for (int threads = 1; threads <= 2; ++threads) {
+      const fs::path out = dir.path() / (fs::path(cfg).stem().string() + "_threads_" + std::to_string(threads));
+      const auto r = run_lvo({"run", "-c", cfg, "-i", (data / "pcaps/OS-1-128_v2.3.0_1024x10_lb_n3.pcap").string(), "-m",
+                              (data / "pcaps/OS-1-128_v2.3.0_1024x10.json").string(), "-o", out.string(), "--threads",
+                              std::to_string(threads)});
+      ASSERT_EQ(r.exit_code, 0) << cfg << ": " << r.err;
+      tum[threads - 1] = lvo::test::read_text((out / "trajectory.tum").string());
+    }
+    EXPECT_EQ(std::count(tum[0].begin(), tum[0].end(), '\n'), 1 + 3) << cfg;  // header + 3 poses
+    EXPECT_EQ(tum[0], tum[1]) << cfg;
+    one_thread.push_back(tum[0]);
+  }
+  EXPECT_NE(one_thread[3], one_thread[0]) << "keyframes must change the third pose (matched to scan 0, not 1)";
+  EXPECT_NE(one_thread[4], one_thread[1]) << "keyframes must change the third pose (matched to scan 0, not 1)";
   EXPECT_EQ(run_lvo({"run", "-c", config("orb_ambient.yaml"), "-i", "x.pcap", "-o", "o", "--threads", "3"}).exit_code, 2);
 }
