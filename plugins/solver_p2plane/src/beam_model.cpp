@@ -80,11 +80,12 @@ BeamModel::RowFit BeamModel::fit_row(const OrganizedCloud& cloud, int row, int c
   return fit;
 }
 
-void BeamModel::fill_weak_rows(std::vector<RowFit>& rows) const {
+void BeamModel::fill_weak_rows(std::vector<RowFit>& rows) {
   std::vector<double> intercepts;
   for (const RowFit& r : rows)
     if (r.line) intercepts.push_back(r.intercept_m);
   const double intercept = intercepts.empty() ? 0.0 : median_of(intercepts);
+  median_intercept_m_ = intercept;
   // Rows with points but no spread of h: the line through their centroid and the median
   // intercept (the intercept varies little between beams: lidar height minus slope x beam offset).
   for (RowFit& r : rows) {
@@ -131,36 +132,72 @@ bool BeamModel::fit(const OrganizedCloud& cloud, int column_step) {
     intercept_m_[r] = a.intercept_m + f * (b.intercept_m - a.intercept_m);
     column_offset_[r] = 0.0;  // unknown; destaggering already aligns the beams to half a column
   }
+  build_row_lookup();
   fitted_ = true;
   return true;
 }
 
+void BeamModel::build_row_lookup() {
+  // Slopes decrease with the row; bin b covers slope bin_origin_ + b / bins_per_slope_ and
+  // stores the first row whose slope is below the bin's upper edge.
+  const double top = slope_.front(), bottom = slope_.back();
+  const double span = std::max(top - bottom, 1e-6);
+  const double margin = span / std::max(1, height_ - 1);
+  constexpr int kBins = 4096;
+  bin_origin_ = bottom - margin;
+  bins_per_slope_ = kBins / (span + 2.0 * margin);
+  row_of_bin_.assign(kBins, 0);
+  int row = height_ - 1;
+  for (int b = 0; b < kBins; ++b) {
+    const double upper = bin_origin_ + (b + 1) / bins_per_slope_;
+    while (row > 0 && slope_[static_cast<std::size_t>(row - 1)] < upper) --row;
+    row_of_bin_[static_cast<std::size_t>(b)] = row;
+  }
+}
+
 bool BeamModel::project(const Eigen::Vector3d& p, int& row, int& col) const {
+  double row_f = 0, col_f = 0;
+  return project(p, row, col, row_f, col_f);
+}
+
+bool BeamModel::project(const Eigen::Vector3d& p, int& row, int& col, double& row_f, double& col_f) const {
   if (!fitted_) return false;
   const double h = std::sqrt(p.x() * p.x() + p.y() * p.y());
   if (!(h > 1e-6)) return false;
-  // f(r) = z_r(h) - z is decreasing in r (row 0 = top beam): first row with f < 0.
-  auto f = [&](int r) { return slope_[static_cast<std::size_t>(r)] * h + intercept_m_[static_cast<std::size_t>(r)] - p.z(); };
-  int lo = 0, hi = height_;  // invariant: f >= 0 before lo, f < 0 from hi on
-  while (lo < hi) {
-    const int mid = (lo + hi) / 2;
-    if (f(mid) >= 0) lo = mid + 1;
-    else hi = mid;
-  }
+  const double z = p.z();
+  const double u = (z - median_intercept_m_) / h;
+  const double bin = (u - bin_origin_) * bins_per_slope_;
+  const int nbins = static_cast<int>(row_of_bin_.size());
+  int r = row_of_bin_[static_cast<std::size_t>(std::clamp(static_cast<int>(bin), 0, nbins - 1))];
+  // Walk to lo = the first row with f < 0 (f decreasing in the row; row 0 = top beam).
+  while (r > 0 && cone_minus_z(r - 1, h, z) < 0) --r;
+  while (r < height_ && cone_minus_z(r, h, z) >= 0) ++r;
+  const int lo = r;
+  if (height_ < 2) return false;
   if (lo == 0) {
-    if (height_ < 2 || -f(0) > 0.5 * (f(0) - f(1))) return false;  // above the top beam
+    const double f0 = cone_minus_z(0, h, z);
+    const double spacing = f0 - cone_minus_z(1, h, z);
+    if (-f0 > 0.5 * spacing) return false;  // above the top beam
     row = 0;
+    row_f = f0 / spacing;
   } else if (lo == height_) {
-    if (height_ < 2 || f(height_ - 1) > 0.5 * (f(height_ - 2) - f(height_ - 1))) return false;
+    const double fl = cone_minus_z(height_ - 1, h, z);
+    const double spacing = cone_minus_z(height_ - 2, h, z) - fl;
+    if (fl > 0.5 * spacing) return false;  // below the bottom beam
     row = height_ - 1;
+    row_f = row + fl / spacing;
   } else {
-    row = (f(lo - 1) < -f(lo)) ? lo - 1 : lo;
+    const double above = cone_minus_z(lo - 1, h, z), below = cone_minus_z(lo, h, z);  // >= 0, < 0
+    row = (above < -below) ? lo - 1 : lo;
+    row_f = (lo - 1) + above / (above - below);
   }
-  double c = nominal_column(fast_atan2(p.y(), p.x()), width_) - column_offset_[static_cast<std::size_t>(row)];
-  int ci = static_cast<int>(std::lround(c));
-  ci %= width_;
-  if (ci < 0) ci += width_;
+  // Round to the nearest column; adding W keeps the argument of the truncation positive.
+  const double c = nominal_column(fast_atan2(p.y(), p.x()), width_) - column_offset_[static_cast<std::size_t>(row)];
+  const double c_wrapped = std::fmod(c + 2.0 * width_, static_cast<double>(width_));
+  int ci = static_cast<int>(c_wrapped + 0.5);
+  if (ci >= width_) ci -= width_;
   col = ci;
+  col_f = c_wrapped;
   return true;
 }
 

@@ -15,6 +15,9 @@ namespace {
 
 using geometry::RigidMotion;
 
+/// A tenth of a pixel's footprint at 10 m (6 mrad pixels): smaller steps keep the associations.
+constexpr double kReassociateStepM = 0.006;
+
 /// IRLS weight rho'(r)/r of the dense kernel, 1 at r = 0. Geman-McClure
 /// rho = (r^2/2) / (1 + r^2/s^2) gives w = 1 / (1 + r^2/s^2)^2: residuals beyond a few scales
 /// (occlusions, moved objects, wrong associations) lose all pull.
@@ -50,41 +53,80 @@ RigidMotion apply_left_increment(const RigidMotion& T, const Eigen::Matrix<doubl
   return out;
 }
 
-void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, NormalEquations& ne) {
-  const double max_d2 = options_.max_distance_m * options_.max_distance_m;
-  const double inlier_gate_m = 3.0 * options_.kernel_scale_end_m;
+void PointToPlaneSolver::associate(const RigidMotion& T, int stride) {
+  associations_.clear();
+  const float max_d2 = static_cast<float>(options_.max_distance_m * options_.max_distance_m);
   const int wr = options_.window_rows, wc = options_.window_cols;
   const Eigen::Matrix3f R = T.R_prev_cur.cast<float>();
   const Eigen::Vector3f t = T.t_prev_cur.cast<float>();
-  for (const Eigen::Vector3d& p_d : samples_m_) {
-    const Eigen::Vector3f s = R * p_d.cast<float>() + t;  // the sample in the previous frame
+  for (std::size_t k = 0; k < samples_m_.size(); k += static_cast<std::size_t>(stride)) {
+    const Eigen::Vector3d& p = samples_m_[k];
+    const Eigen::Vector3f s = R * p.cast<float>() + t;  // the sample in the previous frame
     int row = 0, col = 0;
-    if (!beams_.project(s.cast<double>(), row, col)) continue;
-    // Nearest previous point within the window (projective association; the window absorbs
-    // what the beam model and the subsampling miss).
+    double row_f = 0, col_f = 0;
+    if (!beams_.project(s.cast<double>(), row, col, row_f, col_f)) continue;
+    // The previous point within the window closest to the RAY through s (projective
+    // association; no k-d tree). Not the 3D-nearest: range noise is along the beams, and picking
+    // the candidate whose noise brings it nearest to s would pull every residual towards zero at
+    // the current estimate, i.e. bias the result towards the seed.
+    const Eigen::Vector3f ray = s.normalized();
     float best_d2 = std::numeric_limits<float>::infinity();
-    int best_row = -1, best_col = -1;
+    std::size_t best = 0;
+    bool found = false;
     for (int r = std::max(0, row - wr); r <= std::min(prev_.height - 1, row + wr); ++r) {
       for (int dc = -wc; dc <= wc; ++dc) {
-        const int c = prev_.wrap_col(col + dc);
-        const std::size_t j = prev_.index(r, c);
+        const std::size_t j = prev_.index(r, prev_.wrap_col(col + dc));
         if (!prev_.is_valid(j)) continue;
-        const float d2 = (prev_.point(j) - s).squaredNorm();
-        if (d2 < best_d2) best_d2 = d2, best_row = r, best_col = c;
+        const Eigen::Vector3f d = prev_.point(j) - s;
+        const float d2 = d.squaredNorm();
+        if (d2 > max_d2) continue;
+        const float along = d.dot(ray);
+        const float off_ray2 = d2 - along * along;
+        if (off_ray2 < best_d2) best_d2 = off_ray2, best = j, found = true;
       }
     }
-    if (best_row < 0 || best_d2 > max_d2) continue;
-    const Eigen::Vector3f* n_f = normals_.at(best_row, best_col);
-    if (!n_f) continue;
-    const Eigen::Vector3d n = n_f->cast<double>();
-    const Eigen::Vector3d q = prev_.point(prev_.index(best_row, best_col)).cast<double>();
-    const Eigen::Vector3d s_d = T.apply(p_d);
-    const double r = n.dot(s_d - q);  // point-to-plane residual, metres
+    if (!found) continue;
+    const int best_row = static_cast<int>(best / static_cast<std::size_t>(prev_.width));
+    const int best_col = static_cast<int>(best % static_cast<std::size_t>(prev_.width));
+    const Eigen::Vector3f* n = normals_.at(best_row, best_col);
+    if (!n) continue;
+    // Where the four pixels around the projection continue one surface, q is their bilinear
+    // interpolation at the projected position instead of the pixel's own point. Why: the
+    // normals are noisy, and with q a pixel centre the residual n . (s - q) contains
+    // dn . (tangential offset s - q), whose gradient pulls every sample towards its pixel
+    // centre, i.e. the estimate towards the motion that maps the pixel grid onto itself (no
+    // motion). On a plane the interpolated point lies on the plane near the ray of s.
+    Eigen::Vector3f q = prev_.point(best);
+    interpolate_at(row_f, col_f, q);
+    associations_.push_back({p, q.cast<double>(), n->cast<double>()});
+  }
+}
+
+bool PointToPlaneSolver::interpolate_at(double row_f, double col_f, Eigen::Vector3f& q) const {
+  const int r0 = static_cast<int>(std::floor(row_f));
+  const int c0 = static_cast<int>(std::floor(col_f));
+  if (r0 < 0 || r0 + 1 >= prev_.height) return false;
+  const float fr = static_cast<float>(row_f - r0), fc = static_cast<float>(col_f - c0);
+  const std::size_t i00 = prev_.index(r0, prev_.wrap_col(c0)), i01 = prev_.index(r0, prev_.wrap_col(c0 + 1));
+  const std::size_t i10 = prev_.index(r0 + 1, prev_.wrap_col(c0)), i11 = prev_.index(r0 + 1, prev_.wrap_col(c0 + 1));
+  if (!prev_.is_valid(i00) || !prev_.is_valid(i01) || !prev_.is_valid(i10) || !prev_.is_valid(i11)) return false;
+  const float r00 = prev_.range(i00), r01 = prev_.range(i01), r10 = prev_.range(i10), r11 = prev_.range(i11);
+  const float lo = std::min({r00, r01, r10, r11}), hi = std::max({r00, r01, r10, r11});
+  if (hi - lo > options_.normals.max_depth_jump_fraction * lo) return false;
+  q = (1 - fr) * ((1 - fc) * prev_.point(i00) + fc * prev_.point(i01)) + fr * ((1 - fc) * prev_.point(i10) + fc * prev_.point(i11));
+  return true;
+}
+
+void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, NormalEquations& ne) const {
+  const double inlier_gate_m = 3.0 * options_.kernel_scale_end_m;
+  for (const Association& a : associations_) {
+    const Eigen::Vector3d s = T.apply(a.p_cur_m);
+    const double r = a.n_prev.dot(s - a.q_prev_m);  // point-to-plane residual, metres
     const double w = dense_weight(options_.kernel, r, scale_m);
     // d r / d xi for T <- Exp(xi) T: (s x n, n).
     Vector6d J;
-    J.head<3>() = s_d.cross(n);
-    J.tail<3>() = n;
+    J.head<3>() = s.cross(a.n_prev);
+    J.tail<3>() = a.n_prev;
     ne.H.selfadjointView<Eigen::Upper>().rankUpdate(J, w);
     ne.g.noalias() += (w * r) * J;
     ne.weight_sum += w;
@@ -178,12 +220,23 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
   double scale_m = std::max(options_.kernel_scale_start_m, options_.kernel_scale_end_m);
   NormalEquations ne;
   Step step;
+  int associated_stride = 0;
+  bool reassociate = true;
   for (int it = 0; it < options_.max_iterations; ++it) {
+    // While the kernel is still wide the iterations only bring the estimate near: a quarter of
+    // the samples does that. Once a step is below a tenth of a pixel's footprint at 10 m the
+    // associations no longer change and are kept (inner Gauss-Newton iterations).
+    const int stride = scale_m > 2.0 * options_.kernel_scale_end_m ? 4 : 1;
+    if (reassociate || stride != associated_stride) {
+      associate(T, stride);
+      associated_stride = stride;
+    }
     ne = NormalEquations{};
     accumulate_dense(T, scale_m, ne);
-    if (ne.dense < options_.min_associations) {
+    const std::size_t needed = options_.min_associations / static_cast<std::size_t>(stride);
+    if (ne.dense < needed) {
       result.failure = format_failure("%.0f dense associations, %.0f needed", static_cast<double>(ne.dense),
-                                      static_cast<double>(options_.min_associations));
+                                      static_cast<double>(needed));
       return result;
     }
     accumulate_features(features, T, ne);
@@ -194,9 +247,11 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
     }
     T = apply_left_increment(T, step.xi);
     result.iterations = it + 1;
+    const double step_rotation_rad = step.xi.head<3>().norm(), step_translation_m = step.xi.tail<3>().norm();
+    reassociate = step_translation_m + lever_arm_m_ * step_rotation_rad > kReassociateStepM;
     const bool at_end_scale = scale_m <= options_.kernel_scale_end_m;
-    if (at_end_scale && step.xi.head<3>().norm() < options_.convergence_rotation_rad &&
-        step.xi.tail<3>().norm() < options_.convergence_translation_m)
+    if (at_end_scale && stride == 1 && step_rotation_rad < options_.convergence_rotation_rad &&
+        step_translation_m < options_.convergence_translation_m)
       break;
     scale_m = std::max(options_.kernel_scale_end_m, 0.5 * scale_m);
   }

@@ -24,12 +24,15 @@ class BeamModel {
  public:
   /// Fits the model from every column_step-th column; false when fewer than two rows have enough
   /// returns (nothing then projects).
-  bool fit(const OrganizedCloud& cloud, int column_step = 4);
+  bool fit(const OrganizedCloud& cloud, int column_step = 8);
   bool fitted() const { return fitted_; }
 
   /// Pixel whose beam passes closest to sensor-frame point p; false outside the vertical field
   /// of view (more than half a row beyond the first or last beam) or on the spin axis.
   bool project(const Eigen::Vector3d& p, int& row, int& col) const;
+  /// The same with continuous coordinates: row_f, col_f in pixel units, integer values at pixel
+  /// centres (row_f in [-0.5, H - 0.5], col_f in [-0.5, W - 0.5)); row/col as project().
+  bool project(const Eigen::Vector3d& p, int& row, int& col, double& row_f, double& col_f) const;
 
   /// Fitted cone of a row (for tests): z = slope * h + intercept_m; azimuth offset in columns.
   double slope(int row) const { return slope_[static_cast<std::size_t>(row)]; }
@@ -44,11 +47,21 @@ class BeamModel {
     double mean_h_m = 0, mean_z_m = 0;
   };
   RowFit fit_row(const OrganizedCloud& cloud, int row, int column_step);
-  void fill_weak_rows(std::vector<RowFit>& rows) const;
+  void fill_weak_rows(std::vector<RowFit>& rows);
+  void build_row_lookup();
+  /// f(r) = z of row r's cone at horizontal distance h minus z: decreasing in r.
+  double cone_minus_z(int row, double h, double z) const {
+    return slope_[static_cast<std::size_t>(row)] * h + intercept_m_[static_cast<std::size_t>(row)] - z;
+  }
 
   bool fitted_ = false;
   int height_ = 0, width_ = 0;
   std::vector<double> slope_, intercept_m_, column_offset_;
+  double median_intercept_m_ = 0.0;
+  /// First guess of the row from (z - median intercept) / h: uniform bins over the slopes
+  /// (replaces a binary search over the rows; a short walk on the exact cones follows).
+  std::vector<int> row_of_bin_;
+  double bin_origin_ = 0.0, bins_per_slope_ = 0.0;
   std::vector<double> h_scratch_, z_scratch_, offset_scratch_;
 };
 

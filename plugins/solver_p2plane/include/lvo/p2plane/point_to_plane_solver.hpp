@@ -33,17 +33,21 @@ enum class DenseKernel { geman_mcclure, huber };
 struct SolverOptions {
   SampleOptions samples;
   NormalOptions normals;
-  int window_rows = 1;  ///< association window: +-rows around the projected pixel
-  int window_cols = 2;  ///< +-columns
+  /// Association window around the projected pixel. On undistorted scans the beam model maps a
+  /// point to its own pixel exactly, so +-1 only covers the subpixel position; motion-deskewed
+  /// points are off their pixel's nominal ray by up to the sweep's displacement, and the nearest
+  /// point on the same plane within the window still gives the right point-to-plane residual.
+  int window_rows = 1;
+  int window_cols = 1;
   double max_distance_m = 0.5;  ///< associations further apart (3D) are dropped
   DenseKernel kernel = DenseKernel::geman_mcclure;
   double kernel_scale_start_m = 0.1;  ///< scale of the first iteration; halves every iteration
   double kernel_scale_end_m = 0.02;   ///< down to this (about the range noise)
   int max_iterations = 8;
-  double convergence_translation_m = 1e-5;  ///< stop once a step is smaller than both (at the end scale)
-  double convergence_rotation_rad = 2e-6;
+  double convergence_translation_m = 1e-4;  ///< stop once a step is smaller than both (at the end scale)
+  double convergence_rotation_rad = 1e-5;
   std::size_t min_associations = 300;  ///< fewer dense residuals: the dense part fails
-  double feature_weight = 1.0;          ///< weight of one feature pair relative to one dense residual
+  double feature_weight = 0.1;          ///< weight of one feature pair relative to one dense residual
   double feature_kernel_scale_m = 0.05; ///< Huber scale of the feature residual norm
   bool use_feature_weights = true;      ///< multiply by the correspondences' weight field
   /// Eigen-directions of the (lever-arm scaled) normal matrix with less than this fraction of
@@ -102,7 +106,16 @@ class PointToPlaneSolver {
     bool finite = false;
   };
 
-  void accumulate_dense(const geometry::RigidMotion& T, double scale_m, NormalEquations& ne);
+  /// A dense residual's data: the sample (current frame), its associated previous point and normal.
+  struct Association {
+    Eigen::Vector3d p_cur_m, q_prev_m, n_prev;
+  };
+  /// Associates every `stride`-th sample under T into associations_.
+  void associate(const geometry::RigidMotion& T, int stride);
+  /// Bilinear xyz of the previous scan at continuous pixel (row_f, col_f), if the four pixels
+  /// around it are valid and on one surface (no depth jump); q is left alone otherwise.
+  bool interpolate_at(double row_f, double col_f, Eigen::Vector3f& q) const;
+  void accumulate_dense(const geometry::RigidMotion& T, double scale_m, NormalEquations& ne) const;
   void accumulate_features(const FeatureTerms& features, const geometry::RigidMotion& T, NormalEquations& ne) const;
   Step solve_step(const NormalEquations& ne) const;
 
@@ -111,6 +124,7 @@ class PointToPlaneSolver {
   PlaneNormals normals_;
   OrganizedCloud prev_;
   std::vector<Eigen::Vector3d> samples_m_;
+  std::vector<Association> associations_;
   double lever_arm_m_ = 1.0;  ///< RMS range of the samples: converts rotation to metres
 };
 
