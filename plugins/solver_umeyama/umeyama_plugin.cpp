@@ -50,6 +50,9 @@ class UmeyamaSolver final : public lvo::sdk::PoseSolver {
                           "Continuous-time fit: correspondence noise (Huber threshold)."),
         ParamSpec::Double("sweep_prior_deg_per_s", 30.0, 0.01, 1e4, "deg/s",
                           "Continuous-time fit: how far the sweep's angular velocity may leave the host's guess without evidence."),
+        ParamSpec::Double("sweep_prior_m_per_s", 0.01, 1e-6, 100.0, "m/s",
+                          "Continuous-time fit: the same for the linear velocity. Small because a walker's or vehicle's speed "
+                          "changes little within one sweep, and a free linear term trades off against the step's translation."),
     };
   }
 
@@ -61,6 +64,7 @@ class UmeyamaSolver final : public lvo::sdk::PoseSolver {
     sweep_.point_sigma_m = params.get_double("sweep_point_sigma_m");
     sweep_.prior_sigma_angular_rad_per_s = params.get_double("sweep_prior_deg_per_s") * M_PI / 180.0;
     sweep_.use_weights = use_weights_;
+    sweep_.prior_sigma_linear_m_per_s = params.get_double("sweep_prior_m_per_s");
   }
 
   void solve(const lvo_solve_input& input, lvo_pose_out& out) override {
