@@ -1,0 +1,385 @@
+// The dense point-to-plane solver (plugins/solver_p2plane) on scans rendered by the simulator at
+// two KNOWN poses (static sensor, so no motion distortion): it must recover the motion from a
+// perturbed seed, keep what the geometry cannot observe where the features are switched off
+// (a corridor's axis), and fail cleanly on degenerate input.
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "lvo/errors.hpp"
+#include "lvo/geometry/umeyama.hpp"
+#include "lvo/host/plugin_instance.hpp"
+#include "lvo/host/plugin_registry.hpp"
+#include "lvo/ouster/scan_builder.hpp"
+#include "lvo/ouster/xyz_lut.hpp"
+#include "lvo/p2plane/point_to_plane_solver.hpp"
+#include "lvo/pipeline/pipeline.hpp"
+#include "lvo/sdk/eigen.hpp"
+#include "lvo/sim/scene_builders.hpp"
+#include "lvo/sim/sensor_metadata.hpp"
+#include "lvo/sim/sensor_model.hpp"
+#include "lvo/sim/trajectory.hpp"
+
+namespace {
+
+using lvo::geometry::RigidMotion;
+using lvo::p2plane::DenseResult;
+using lvo::p2plane::OrganizedCloud;
+using lvo::p2plane::PointToPlaneSolver;
+using lvo::p2plane::SolverOptions;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+RigidMotion motion_of(const Eigen::Isometry3d& T) {
+  RigidMotion m;
+  m.R_prev_cur = T.rotation();
+  m.t_prev_cur = T.translation();
+  return m;
+}
+
+Eigen::Isometry3d isometry(const Eigen::Vector3d& rotation_vector_rad, const Eigen::Vector3d& t_m) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (rotation_vector_rad.norm() > 0) T.linear() = Eigen::AngleAxisd(rotation_vector_rad.norm(), rotation_vector_rad.normalized()).toRotationMatrix();
+  T.translation() = t_m;
+  return T;
+}
+
+/// One scan of the nominal OS-1-128 standing still at T_world_sensor in `scene`, decoded exactly
+/// as `lvo run` decodes a recording (reader look-up table, destaggered).
+lvo::LidarScan render(const lvo::sim::Scene& scene, const Eigen::Isometry3d& T_world_sensor, bool noise, uint64_t seed = 3) {
+  static const auto sensor = std::make_shared<const lvo::SensorInfo>(lvo::sim::nominal_os1_128());
+  static const lvo::ouster::XyzLut lut = lvo::ouster::make_xyz_lut(*sensor);
+  const lvo::sim::Trajectory still = lvo::sim::static_trajectory(T_world_sensor);
+  lvo::sim::SensorModelOptions o;
+  o.noise = noise;
+  o.ambient_rays = 1;  // the solver does not look at the near-IR
+  const lvo::sim::SensorModel model(sensor, scene, still, o, seed);
+  return lvo::ouster::make_lidar_scan(model.simulate_frame(0), sensor, lut, 0);
+}
+
+OrganizedCloud cloud_of(const lvo::LidarScan& s) {
+  return {s.height, s.width, s.xyz_m.data(), s.range_m.data(), s.valid.data()};
+}
+
+/// Feature correspondences as the lifting would give them: xyz of current-scan pixels and the
+/// same points in the previous frame through the true motion, with isotropic noise.
+struct FeatureSet {
+  std::vector<Eigen::Vector3d> p_prev_m, p_cur_m;
+  std::vector<double> weight;
+  std::vector<uint32_t> indices;
+  lvo::p2plane::FeatureTerms terms() const { return {{p_prev_m, p_cur_m, weight}, indices}; }
+};
+FeatureSet features_of(const lvo::LidarScan& cur, const RigidMotion& T_prev_cur, int count, double noise_m, uint64_t seed) {
+  FeatureSet f;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pixel(0, cur.valid.size() - 1);
+  std::normal_distribution<double> gauss(0.0, noise_m);
+  while (static_cast<int>(f.p_cur_m.size()) < count) {
+    const std::size_t i = pixel(rng);
+    if (!cur.valid[i] || cur.range_m[i] < 1.0f) continue;
+    const Eigen::Vector3d p(cur.xyz_m[3 * i], cur.xyz_m[3 * i + 1], cur.xyz_m[3 * i + 2]);
+    f.p_cur_m.push_back(p);
+    f.p_prev_m.push_back(T_prev_cur.apply(p) + Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)));
+    f.weight.push_back(1.0);
+    f.indices.push_back(static_cast<uint32_t>(f.indices.size()));
+  }
+  return f;
+}
+
+double translation_error_m(const RigidMotion& a, const RigidMotion& b) { return (a.t_prev_cur - b.t_prev_cur).norm(); }
+double rotation_error_deg(const RigidMotion& a, const RigidMotion& b) {
+  return lvo::geometry::rotation_angle_between(a.R_prev_cur, b.R_prev_cur) / kDeg;
+}
+
+/// The seed error of the issue: a few cm and about half a degree.
+RigidMotion perturbed(const RigidMotion& T) {
+  return motion_of(isometry(Eigen::Vector3d(0.2, -0.3, 0.35) * kDeg, Eigen::Vector3d(0.03, -0.02, 0.015)) *
+                   isometry(Eigen::AngleAxisd(T.R_prev_cur).angle() * Eigen::AngleAxisd(T.R_prev_cur).axis(), T.t_prev_cur));
+}
+
+/// A handheld step of the urban walk: the walk's pose at 2 s, then 0.13 m mostly forward, a
+/// degree of yaw, a little pitch and roll.
+struct UrbanPair {
+  std::unique_ptr<lvo::sim::Scene> scene = lvo::sim::build_scene(lvo::sim::SceneKind::Urban, 1);
+  Eigen::Isometry3d T_world_prev = lvo::sim::make_trajectory(lvo::sim::TrajectoryKind::Walk, *scene, 10.0, 1).T_world_sensor(2.0);
+  Eigen::Isometry3d T_prev_cur = isometry(Eigen::Vector3d(0.15, -0.1, 1.0) * kDeg, Eigen::Vector3d(0.12, 0.04, 0.01));
+};
+
+TEST(P2PlaneSolver, RecoversTheMotionFromAPerturbedSeedOnANoiseFreeUrbanScene) {
+  const UrbanPair pair;
+  const lvo::LidarScan prev = render(*pair.scene, pair.T_world_prev, false);
+  const lvo::LidarScan cur = render(*pair.scene, pair.T_world_prev * pair.T_prev_cur, false);
+  const RigidMotion truth = motion_of(pair.T_prev_cur), seed = perturbed(truth);
+  ASSERT_GT(translation_error_m(seed, truth), 0.03);
+  ASSERT_GT(rotation_error_deg(seed, truth), 0.4);
+  const FeatureSet features = features_of(cur, truth, 300, 0.0, 5);
+
+  PointToPlaneSolver solver{SolverOptions{}};
+  const DenseResult r = solver.solve(cloud_of(prev), cloud_of(cur), features.terms(), seed);
+  std::printf("noise-free urban: %.3f mm, %.4f deg, %d iterations, %zu associations, rmse %.2f mm, condition %.3f\n",
+              1e3 * translation_error_m(r.T_prev_cur, truth), rotation_error_deg(r.T_prev_cur, truth), r.iterations,
+              r.associations, 1e3 * r.rmse_m, r.condition);
+  ASSERT_TRUE(r.dense_ok) << r.failure;
+  EXPECT_LT(translation_error_m(r.T_prev_cur, truth), 0.002);
+  EXPECT_LT(rotation_error_deg(r.T_prev_cur, truth), 0.01);
+  EXPECT_GT(r.associations, 5000u);
+  EXPECT_LT(r.rmse_m, 0.005);
+  EXPECT_GT(r.condition, 0.01) << "a street pins every direction down";
+}
+
+// The simulated OS-1's range noise is 8 mm at strong returns, more on weak and slanted ones
+// (the point-to-plane RMS is ~2 cm); 10^4 residuals average it down to the millimetre. The
+// bound is the issue's per-step budget with margin (3 mm, 0.03 deg); a typical result is ~1 mm.
+TEST(P2PlaneSolver, StaysWithinThreeMillimetresWithTheSensorsRangeNoise) {
+  const UrbanPair pair;
+  const lvo::LidarScan prev = render(*pair.scene, pair.T_world_prev, true, 7);
+  const lvo::LidarScan cur = render(*pair.scene, pair.T_world_prev * pair.T_prev_cur, true, 8);
+  const RigidMotion truth = motion_of(pair.T_prev_cur), seed = perturbed(truth);
+  // Features as noisy as lifted KLT tracks (a few cm).
+  const FeatureSet features = features_of(cur, truth, 300, 0.03, 6);
+  PointToPlaneSolver solver{SolverOptions{}};
+  const DenseResult r = solver.solve(cloud_of(prev), cloud_of(cur), features.terms(), seed);
+  std::printf("noisy urban: %.3f mm, %.4f deg, %d iterations, %zu associations, rmse %.2f mm, condition %.3f\n",
+              1e3 * translation_error_m(r.T_prev_cur, truth), rotation_error_deg(r.T_prev_cur, truth), r.iterations,
+              r.associations, 1e3 * r.rmse_m, r.condition);
+  ASSERT_TRUE(r.dense_ok) << r.failure;
+  EXPECT_LT(translation_error_m(r.T_prev_cur, truth), 0.003);
+  EXPECT_LT(rotation_error_deg(r.T_prev_cur, truth), 0.03);
+}
+
+/// A step along the straight south corridor of the ring (its axis is the world x axis); the
+/// walls, floor and ceiling say nothing about the motion along it.
+struct CorridorPair {
+  std::unique_ptr<lvo::sim::Scene> scene = lvo::sim::build_scene(lvo::sim::SceneKind::Corridor, 1);
+  Eigen::Isometry3d T_world_prev = isometry(Eigen::Vector3d(0, 0, 0.3) * kDeg, Eigen::Vector3d(2.0, -10.9, 1.3));
+  Eigen::Isometry3d T_prev_cur = isometry(Eigen::Vector3d(0.1, 0.1, 0.8) * kDeg, Eigen::Vector3d(0.13, 0.01, 0.005));
+  /// The corridor axis in the previous sensor frame.
+  Eigen::Vector3d axis_prev() const { return T_world_prev.rotation().transpose() * Eigen::Vector3d::UnitX(); }
+};
+
+TEST(P2PlaneSolver, InACorridorGeometryAloneKeepsTheAxialErrorAndTheFeaturesRecoverIt) {
+  const CorridorPair pair;
+  const lvo::LidarScan prev = render(*pair.scene, pair.T_world_prev, true, 9);
+  const lvo::LidarScan cur = render(*pair.scene, pair.T_world_prev * pair.T_prev_cur, true, 10);
+  const RigidMotion truth = motion_of(pair.T_prev_cur);
+  const Eigen::Vector3d axis = pair.axis_prev();
+  constexpr double kAxialOffsetM = 0.2;
+  RigidMotion hint = truth;  // a constant-velocity prediction that is wrong along the axis only
+  hint.t_prev_cur += kAxialOffsetM * axis;
+  const FeatureSet features = features_of(cur, truth, 200, 0.02, 11);
+
+  SolverOptions geometry_only;
+  geometry_only.feature_weight = 0.0;
+  PointToPlaneSolver geometry{geometry_only};
+  const DenseResult g = geometry.solve(cloud_of(prev), cloud_of(cur), features.terms(), hint);
+  const Eigen::Vector3d e_g = g.T_prev_cur.t_prev_cur - truth.t_prev_cur;
+  std::printf("corridor geometry-only: axial %.1f mm, across %.2f mm, %.4f deg, condition %.2e, %zu degenerate\n",
+              1e3 * e_g.dot(axis), 1e3 * (e_g - e_g.dot(axis) * axis).norm(), rotation_error_deg(g.T_prev_cur, truth),
+              g.condition, g.degenerate_directions);
+  ASSERT_TRUE(g.dense_ok) << g.failure;
+  EXPECT_GT(e_g.dot(axis), 0.5 * kAxialOffsetM) << "plain walls cannot observe the axial motion";
+  EXPECT_LT((e_g - e_g.dot(axis) * axis).norm(), 0.003) << "but they pin the other directions";
+  EXPECT_LT(rotation_error_deg(g.T_prev_cur, truth), 0.03);
+
+  // The default (as the plugin runs it): seeded by Umeyama on the features, which also stay in
+  // the cost, so the axis keeps the features' precision and the walls refine the rest.
+  const lvo::geometry::UmeyamaFit fit = lvo::geometry::fit_umeyama(features.terms().pairs, features.indices, true);
+  PointToPlaneSolver combined{SolverOptions{}};
+  const DenseResult c = combined.solve(cloud_of(prev), cloud_of(cur), features.terms(), fit.T_prev_cur);
+  const Eigen::Vector3d e_c = c.T_prev_cur.t_prev_cur - truth.t_prev_cur;
+  std::printf("corridor with features: axial %.1f mm, across %.2f mm, %.4f deg, condition %.2e\n", 1e3 * e_c.dot(axis),
+              1e3 * (e_c - e_c.dot(axis) * axis).norm(), rotation_error_deg(c.T_prev_cur, truth), c.condition);
+  ASSERT_TRUE(c.dense_ok) << c.failure;
+  EXPECT_LT(std::abs(e_c.dot(axis)), 0.005) << "the features hold the axis";
+  EXPECT_LT((e_c - e_c.dot(axis) * axis).norm(), 0.003);
+  EXPECT_LT(rotation_error_deg(c.T_prev_cur, truth), 0.03);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(P2PlaneBeamModel, MapsThePointOfEveryPixelBackToItsPixel) {
+  const UrbanPair pair;
+  const lvo::LidarScan scan = render(*pair.scene, pair.T_world_prev, true);
+  lvo::p2plane::BeamModel model;
+  ASSERT_TRUE(model.fit(cloud_of(scan)));
+  std::size_t valid = 0, exact = 0, within_one = 0;
+  int worst_row = 0, worst_col = 0;
+  for (int row = 0; row < scan.height; ++row) {
+    for (int col = 0; col < scan.width; ++col) {
+      const std::size_t i = static_cast<std::size_t>(row) * scan.width + col;
+      if (!scan.valid[i] || scan.range_m[i] < 1.0f) continue;
+      ++valid;
+      int r = -1, c = -1;
+      if (!model.project(Eigen::Vector3d(scan.xyz_m[3 * i], scan.xyz_m[3 * i + 1], scan.xyz_m[3 * i + 2]), r, c)) continue;
+      int dc = std::abs(c - col);
+      dc = std::min(dc, scan.width - dc);
+      const int dr = std::abs(r - row);
+      worst_row = std::max(worst_row, dr);
+      worst_col = std::max(worst_col, dc);
+      exact += (dr == 0 && dc == 0);
+      within_one += (dr <= 1 && dc <= 1);
+    }
+  }
+  std::printf("beam model: %zu pixels, %.4f exact, %.5f within one, worst %d rows %d columns\n", valid,
+              static_cast<double>(exact) / valid, static_cast<double>(within_one) / valid, worst_row, worst_col);
+  EXPECT_GT(static_cast<double>(exact) / valid, 0.95);
+  EXPECT_GT(static_cast<double>(within_one) / valid, 0.999);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------
+// The plugin as the host loads it: parameters, seed from the hint, fallback and statuses.
+
+namespace {
+
+const lvo::host::PluginInfo& p2plane_info() {
+  static lvo::host::PluginRegistry registry = [] {
+    lvo::host::PluginRegistry r;
+    r.load_directories(lvo::host::PluginRegistry::search_dirs({}));
+    return r;
+  }();
+  const lvo::host::PluginInfo* info = registry.find(LVO_KIND_POSE_SOLVER, "p2plane");
+  if (!info) throw std::runtime_error("plugin p2plane not found: build the solver_p2plane target");
+  return *info;
+}
+
+/// The plugin with its declared defaults, then `overrides` (as the YAML layer fills them).
+std::unique_ptr<lvo::host::SolverInstance> make_p2plane(const std::vector<std::pair<std::string, std::string>>& strings = {},
+                                                        const std::vector<std::pair<std::string, double>>& numbers = {}) {
+  const lvo::host::PluginInfo& info = p2plane_info();
+  lvo::host::ParamValues v;
+  for (const auto& q : info.params) {
+    if (q.type == LVO_PARAM_BOOL) v.set_bool(q.name, q.default_number != 0);
+    else if (q.type == LVO_PARAM_INT) v.set_int(q.name, static_cast<int64_t>(q.default_number));
+    else if (q.type == LVO_PARAM_DOUBLE) v.set_double(q.name, q.default_number);
+    else v.set_string(q.name, q.default_string);
+  }
+  for (const auto& [name, value] : strings) v.set_string(name, value);
+  for (const auto& [name, value] : numbers) v.set_double(name, value);
+  return std::make_unique<lvo::host::SolverInstance>(info, v);
+}
+
+std::vector<lvo_correspondence_3d> abi_pairs(const FeatureSet& f) {
+  std::vector<lvo_correspondence_3d> out;
+  for (std::size_t i = 0; i < f.p_cur_m.size(); ++i) {
+    lvo_correspondence_3d c{};
+    for (int k = 0; k < 3; ++k) c.p_prev[k] = f.p_prev_m[i][k], c.p_cur[k] = f.p_cur_m[i][k];
+    c.weight = f.weight[i];
+    out.push_back(c);
+  }
+  return out;
+}
+
+struct SolveCall {
+  std::vector<lvo_correspondence_3d> pairs;
+  lvo_scan_view prev{}, cur{};
+  lvo_motion_hint hint{};
+  lvo_solve_input input{};
+  SolveCall(const std::vector<lvo_correspondence_3d>& p, const lvo_scan_view* prev_view, const lvo_scan_view* cur_view,
+            const RigidMotion* hint_motion)
+      : pairs(p) {
+    input.struct_size = sizeof(input);
+    input.correspondences = pairs.data();
+    input.count = pairs.size();
+    if (prev_view) prev = *prev_view, input.scan_prev = &prev;
+    if (cur_view) cur = *cur_view, input.scan_cur = &cur;
+    if (hint_motion) {
+      hint.struct_size = sizeof(hint);
+      hint.has_prediction = 1;
+      lvo::sdk::to_array(hint_motion->matrix(), hint.T_prev_cur);
+      input.hint = &hint;
+    }
+  }
+};
+
+RigidMotion pose_of(const lvo_pose_out& out) { return RigidMotion::from_matrix(lvo::sdk::to_matrix(out.T_prev_cur)); }
+
+TEST(P2PlanePlugin, SeedsFromTheHintWhenAskedAndFromTheFeaturesByDefault) {
+  const CorridorPair pair;
+  const lvo::LidarScan prev = render(*pair.scene, pair.T_world_prev, true, 9);
+  const lvo::LidarScan cur = render(*pair.scene, pair.T_world_prev * pair.T_prev_cur, true, 10);
+  const lvo_scan_view prev_view = lvo::make_scan_view(prev), cur_view = lvo::make_scan_view(cur);
+  const RigidMotion truth = motion_of(pair.T_prev_cur);
+  RigidMotion hint = truth;
+  hint.t_prev_cur += 0.2 * pair.axis_prev();
+  const auto pairs = abi_pairs(features_of(cur, truth, 200, 0.02, 11));
+
+  SolveCall call(pairs, &prev_view, &cur_view, &hint);
+  lvo_pose_out geometry{}, features{};
+  make_p2plane({{"seed", "hint"}}, {{"feature_weight", 0.0}})->solve(call.input, geometry);
+  make_p2plane()->solve(call.input, features);
+  const double axial_geometry_m = (pose_of(geometry).t_prev_cur - truth.t_prev_cur).dot(pair.axis_prev());
+  const double axial_features_m = (pose_of(features).t_prev_cur - truth.t_prev_cur).dot(pair.axis_prev());
+  EXPECT_GT(axial_geometry_m, 0.1);
+  EXPECT_LT(std::abs(axial_features_m), 0.005);
+  EXPECT_GT(geometry.num_used, pairs.size()) << "the dense part ran";
+  EXPECT_LT(geometry.rmse_m, 0.05);
+  EXPECT_GE(geometry.condition, 0.0);
+  EXPECT_LE(geometry.condition, 1.0);
+
+  // No hint (first step, or an ABI 1.0 host): seed: hint starts from the features instead.
+  SolveCall no_hint(pairs, &prev_view, &cur_view, nullptr);
+  no_hint.input.struct_size = offsetof(lvo_solve_input, hint);
+  lvo_pose_out out{};
+  make_p2plane({{"seed", "hint"}}, {{"feature_weight", 0.0}})->solve(no_hint.input, out);
+  EXPECT_LT(std::abs((pose_of(out).t_prev_cur - truth.t_prev_cur).dot(pair.axis_prev())), 0.005);
+}
+
+TEST(P2PlanePlugin, DegenerateScansFallBackToTheFeatureSolutionAndNoSeedIsInsufficientData) {
+  const lvo::LidarScan room = render(*lvo::sim::build_scene(lvo::sim::SceneKind::Corridor, 1),
+                                     isometry(Eigen::Vector3d::Zero(), Eigen::Vector3d(2.0, -10.9, 1.3)), false);
+  const RigidMotion truth = motion_of(isometry(Eigen::Vector3d(0.1, 0.2, 0.5) * kDeg, Eigen::Vector3d(0.1, 0.02, 0.0)));
+  const auto pairs = abi_pairs(features_of(room, truth, 100, 0.0, 12));
+  const std::vector<lvo_correspondence_3d> none;
+
+  lvo::LidarScan invalid = room;
+  std::fill(invalid.valid.begin(), invalid.valid.end(), 0);
+  lvo::LidarScan empty;
+  const lvo_scan_view room_view = lvo::make_scan_view(room), invalid_view = lvo::make_scan_view(invalid),
+                      empty_view = lvo::make_scan_view(empty);
+  struct Case {
+    const char* what;
+    const lvo_scan_view* prev;
+    const lvo_scan_view* cur;
+  };
+  const Case cases[] = {{"null scans", nullptr, nullptr},
+                        {"null previous scan", nullptr, &room_view},
+                        {"empty scans", &empty_view, &empty_view},
+                        {"all pixels invalid", &invalid_view, &invalid_view},
+                        {"current scan invalid", &room_view, &invalid_view}};
+  const auto solver = make_p2plane();
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    SolveCall call(pairs, c.prev, c.cur, &truth);
+    lvo_pose_out out{};
+    ASSERT_NO_THROW(solver->solve(call.input, out));
+    EXPECT_LT(translation_error_m(pose_of(out), truth), 1e-6) << "exact features: the feature solution";
+    EXPECT_EQ(out.num_used, pairs.size()) << "a fallback uses the feature pairs only";
+    EXPECT_TRUE(std::isfinite(out.rmse_m) && std::isfinite(out.condition));
+    SolveCall no_features(none, c.prev, c.cur, nullptr);
+    EXPECT_THROW(solver->solve(no_features.input, out), lvo::StepFailure) << "no seed at all";
+  }
+  // The dense part works, but no features and no hint: still no seed.
+  SolveCall no_seed(none, &room_view, &room_view, nullptr);
+  lvo_pose_out out{};
+  EXPECT_THROW(solver->solve(no_seed.input, out), lvo::StepFailure);
+  // With a hint and seed: hint, the dense part needs no features at all.
+  const auto from_hint = make_p2plane({{"seed", "hint"}}, {{"feature_weight", 0.0}});
+  SolveCall hint_only(none, &room_view, &room_view, &truth);
+  ASSERT_NO_THROW(from_hint->solve(hint_only.input, out));
+  EXPECT_GT(out.num_used, 1000u);
+}
+
+}  // namespace
