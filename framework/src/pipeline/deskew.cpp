@@ -1,4 +1,4 @@
-#include "pipeline/deskew.hpp"
+#include "lvo/pipeline/deskew.hpp"
 
 #include <algorithm>
 

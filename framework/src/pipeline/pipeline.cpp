@@ -17,7 +17,7 @@
 #include "lvo/errors.hpp"
 #include "lvo/lift.hpp"
 #include "lvo/sdk/eigen.hpp"
-#include "pipeline/deskew.hpp"
+#include "lvo/pipeline/deskew.hpp"
 #include "pipeline/image_frame.hpp"
 
 namespace lvo {
