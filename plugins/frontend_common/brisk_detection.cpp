@@ -233,17 +233,28 @@ constexpr float kFourThirds = 1.3333333333333333333333333333f;
 
 int to_fixed_1024(float s) { return static_cast<int>(1024.0 * s + 0.5); }
 
+// When the quadratic is not concave: the largest of the three samples (checked in cv::BRISK's
+// order) and its scale.
+float largest_sample(float s_05, float s0, float s05, float scale_below, float scale_above, float& max) {
+  if (s0 >= s_05 && s0 >= s05) {
+    max = s0;
+    return 1.0f;
+  }
+  if (s_05 >= s0 && s_05 >= s05) {
+    max = s_05;
+    return scale_below;
+  }
+  max = s05;  // the largest, since neither of the others is
+  return scale_above;
+}
+
 // Quadratic through the scores at three scales: the scale of its maximum (saturated to the
 // bracket) and the maximum. refine1D (around an octave), refine1D_1 (around an intra-octave),
 // refine1D_2 (around octave 0, whose lower neighbour is the AGAST 5-8 score).
 float refine_1d_octave(float s_05, float s0, float s05, float& max) {
   const int i_05 = to_fixed_1024(s_05), i0 = to_fixed_1024(s0), i05 = to_fixed_1024(s05);
   const int three_a = 16 * i_05 - 24 * i0 + 8 * i05;
-  if (three_a >= 0) {  // not concave: the largest sample
-    if (s0 >= s_05 && s0 >= s05) return max = s0, 1.0f;
-    if (s_05 >= s0 && s_05 >= s05) return max = s_05, 0.75f;
-    if (s05 >= s0 && s05 >= s_05) return max = s05, 1.5f;
-  }
+  if (three_a >= 0) return largest_sample(s_05, s0, s05, 0.75f, 1.5f, max);
   const int three_b = -40 * i_05 + 54 * i0 - 14 * i05;
   float ret = -static_cast<float>(three_b) / static_cast<float>(2 * three_a);
   if (ret < 0.75f)
@@ -259,11 +270,7 @@ float refine_1d_octave(float s_05, float s0, float s05, float& max) {
 float refine_1d_intra(float s_05, float s0, float s05, float& max) {
   const int i_05 = to_fixed_1024(s_05), i0 = to_fixed_1024(s0), i05 = to_fixed_1024(s05);
   const int two_a = 9 * i_05 - 18 * i0 + 9 * i05;
-  if (two_a >= 0) {
-    if (s0 >= s_05 && s0 >= s05) return max = s0, 1.0f;
-    if (s_05 >= s0 && s_05 >= s05) return max = s_05, kTwoThirds;
-    if (s05 >= s0 && s05 >= s_05) return max = s05, kFourThirds;
-  }
+  if (two_a >= 0) return largest_sample(s_05, s0, s05, kTwoThirds, kFourThirds, max);
   const int two_b = -21 * i_05 + 36 * i0 - 15 * i05;
   float ret = -static_cast<float>(two_b) / static_cast<float>(2 * two_a);
   if (ret < kTwoThirds)
@@ -279,11 +286,7 @@ float refine_1d_intra(float s_05, float s0, float s05, float& max) {
 float refine_1d_octave0(float s_05, float s0, float s05, float& max) {
   const int i_05 = to_fixed_1024(s_05), i0 = to_fixed_1024(s0), i05 = to_fixed_1024(s05);
   const int a = 2 * i_05 - 4 * i0 + 2 * i05;
-  if (a >= 0) {
-    if (s0 >= s_05 && s0 >= s05) return max = s0, 1.0f;
-    if (s_05 >= s0 && s_05 >= s05) return max = s_05, 0.7f;
-    if (s05 >= s0 && s05 >= s_05) return max = s05, 1.5f;
-  }
+  if (a >= 0) return largest_sample(s_05, s0, s05, 0.7f, 1.5f, max);
   const int b = -5 * i_05 + 8 * i0 - 3 * i05;
   float ret = -static_cast<float>(b) / static_cast<float>(2 * a);
   if (ret < 0.7f)
