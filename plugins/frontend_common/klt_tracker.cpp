@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "corner_selection.hpp"
 #include "grid_bucketing.hpp"
 
 namespace lvo::image {
@@ -98,17 +99,27 @@ KltTracker::PyramidPtr KltTracker::pyramid_of(const FrameImage& frame, int max_l
   return p;
 }
 
-// The whole pyramid: it serves the predicted levels and the full-pyramid retry alike.
+// The whole pyramid: it serves the predicted levels and the full-pyramid retry alike. On a
+// pipelined host (prepare() on another thread than match()) also the corner response that a
+// top-up in this frame would need: the projecting thread has time to spare, the matching thread
+// none. On one thread it would only add work for the frames that are never topped up.
 void KltTracker::prepare(const FrameImage& frame) {
   if (frame.image.empty()) return;
+  const std::thread::id matcher = match_thread_.id.load();
+  const bool response = matcher != std::thread::id() && matcher != std::this_thread::get_id();
   pyramids_.prepare(
-      frame, [&](const Pyramid& c) { return c.max_level >= config_.pyramid_levels; },
-      [&](const FrameImage& f) { return build_pyramid(f, config_.pyramid_levels); });
+      frame, [&](const Pyramid& c) { return c.max_level >= config_.pyramid_levels && (!response || !c.response.eig.empty()); },
+      [&](const FrameImage& f) {
+        Pyramid p = build_pyramid(f, config_.pyramid_levels);
+        if (response) p.response = corner_response(p.padded.image);
+        return p;
+      });
 }
 
 const std::vector<PixelMatch>& KltTracker::match(const FrameImage& prev, const FrameImage& cur,
                                                  const MotionPrediction& prediction) {
   require_same_size(prev, cur);
+  match_thread_.id = std::this_thread::get_id();
   matches_.clear();
   detect_ms_ = 0;
   if (cur.image.empty()) {
@@ -123,7 +134,7 @@ const std::vector<PixelMatch>& KltTracker::match(const FrameImage& prev, const F
   if (tracks_frame_id_ && *tracks_frame_id_ == prev.id && tracks_size_ == prev.image.size()) {
     reference_tracks_ = tracks_;
   } else if (!(reference_frame_id_ && *reference_frame_id_ == prev.id && reference_size_ == prev.image.size())) {
-    start_tracks(prev, prev_pyr->padded);
+    start_tracks(prev, *prev_pyr);
     reference_tracks_ = tracks_;
   }
   reference_frame_id_ = prev.id;
@@ -147,7 +158,7 @@ const std::vector<PixelMatch>& KltTracker::match(const FrameImage& prev, const F
   drop_crowded_tracks(cur.image.cols, cur.image.rows);
   if (static_cast<int>(tracks_.size()) < config_.min_tracks || tracks_.empty()) {
     const auto t0 = std::chrono::steady_clock::now();
-    top_up(cur, cur_pyr->padded);
+    top_up(cur, *cur_pyr);
     detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
 
@@ -157,9 +168,9 @@ const std::vector<PixelMatch>& KltTracker::match(const FrameImage& prev, const F
   return matches_;
 }
 
-void KltTracker::start_tracks(const FrameImage& frame, const PaddedFrame& padded) {
+void KltTracker::start_tracks(const FrameImage& frame, const Pyramid& pyr) {
   tracks_.clear();
-  top_up(frame, padded);
+  top_up(frame, pyr);
 }
 
 void KltTracker::track_into(const FrameImage& cur, const Pyramid& prev_pyr, const Pyramid& cur_pyr,
@@ -213,8 +224,9 @@ void KltTracker::drop_crowded_tracks(int width, int height) {
   tracks_ = std::move(kept);
 }
 
-void KltTracker::top_up(const FrameImage& frame, const PaddedFrame& padded) {
+void KltTracker::top_up(const FrameImage& frame, const Pyramid& pyr) {
   const int wanted = config_.max_tracks - static_cast<int>(tracks_.size());
+  const PaddedFrame& padded = pyr.padded;
   if (wanted <= 0 || padded.image.empty()) return;
   ++detections_run_;
   // Where new corners may go: usable, away from invalid pixels, away from existing tracks.
@@ -223,12 +235,14 @@ void KltTracker::top_up(const FrameImage& frame, const PaddedFrame& padded) {
   for (const Track& t : tracks_) draw_wrapped_disc(blocked, t.pt, config_.min_distance_px);
   allowed.setTo(0, blocked);
   if (cv::countNonZero(allowed) == 0) return;
-  const PaddedFrame pick = pad_for_wrap(frame.image, allowed, padded.band_x, padded.band_y);
+  // Picked on the pyramid's padded image (the same padding), inside the original area only.
+  cv::Mat pick_mask = cv::Mat::zeros(padded.image.size(), CV_8UC1);
+  pick_mask(cv::Rect(padded.band_x, padded.band_y, frame.image.cols, frame.image.rows)).setTo(255, allowed);
   std::vector<cv::Point2f> corners;
   std::vector<float> quality;
-  cv::goodFeaturesToTrack(pick.image, corners, 4 * wanted, config_.quality_level, config_.min_distance_px,
-                          pick.pick_mask, quality, 3, 3, false, 0.04);
-  for (cv::Point2f& c : corners) c = pick.to_original(c);
+  const CornerResponse response = pyr.response.eig.empty() ? corner_response(padded.image) : pyr.response;
+  select_corners(response, pick_mask, 4 * wanted, config_.quality_level, config_.min_distance_px, corners, quality);
+  for (cv::Point2f& c : corners) c = padded.to_original(c);
   drop_seam_neighbours(corners, quality, frame.image.cols, config_.min_distance_px);
   for (int i : bucket_select(corners, quality, frame.image.size(), config_.bucket_cell_px, wanted))
     tracks_.push_back({corners[static_cast<size_t>(i)], next_id_++, 0});

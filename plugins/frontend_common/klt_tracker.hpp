@@ -7,12 +7,15 @@
 // forward-backward check and land on usable pixels, and top up with new corners in cur when
 // fewer than min_tracks remain. New corners are born in cur and match once cur is prev.
 // Pyramids live in a FrameCache: prepare() builds them ahead of match(), maybe on another thread.
+#include <atomic>
 #include <cstdint>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "corner_selection.hpp"
 #include "frame_cache.hpp"
 #include "frame_input.hpp"
 #include "motion_prediction.hpp"
@@ -72,17 +75,28 @@ class KltTracker {
     PaddedFrame padded;
     std::vector<cv::Mat> levels;
     int max_level = -1;  // levels.size() covers 0 .. max_level
+    CornerResponse response;  // of padded.image, for a top-up; computed ahead only when pipelined
+  };
+  // The thread match() runs on; prepare() on another one means a pipelined host.
+  struct MatchThread {
+    std::atomic<std::thread::id> id{};
+    MatchThread() = default;
+    MatchThread(MatchThread&& o) noexcept : id(o.id.load()) {}
+    MatchThread& operator=(MatchThread&& o) noexcept {
+      id = o.id.load();
+      return *this;
+    }
   };
   using PyramidPtr = FrameCache<Pyramid>::Ptr;
 
   int band_px() const;
   PyramidPtr pyramid_of(const FrameImage& frame, int max_level);  // cached, or built and timed
   Pyramid build_pyramid(const FrameImage& frame, int max_level) const;
-  void start_tracks(const FrameImage& frame, const PaddedFrame& padded);
+  void start_tracks(const FrameImage& frame, const Pyramid& pyr);
   void track_into(const FrameImage& cur, const Pyramid& prev_pyr, const Pyramid& cur_pyr, const MotionPrediction& prediction,
                   int max_level);
   void drop_crowded_tracks(int width, int height);
-  void top_up(const FrameImage& frame, const PaddedFrame& padded);
+  void top_up(const FrameImage& frame, const Pyramid& pyr);
 
   KltConfig config_;
   std::vector<Track> tracks_;  // in the last cur after a match (in prev during it)
@@ -92,6 +106,7 @@ class KltTracker {
   std::optional<uint64_t> reference_frame_id_;
   cv::Size reference_size_;
   FrameCache<Pyramid> pyramids_;
+  MatchThread match_thread_;
   std::vector<PixelMatch> matches_;
   uint64_t next_id_ = 0;
   size_t num_prev_ = 0, detections_run_ = 0, full_pyramid_retries_ = 0;

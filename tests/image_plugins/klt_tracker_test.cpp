@@ -7,6 +7,9 @@
 #include <set>
 #include <thread>
 
+#include <opencv2/imgproc.hpp>
+
+#include "corner_selection.hpp"
 #include "default_params.hpp"
 #include "frontend_params.hpp"
 #include "synthetic_scene.hpp"
@@ -163,9 +166,10 @@ TEST_F(KltTrackerTest, PrepareAheadGivesTheSameMatches) {
   EXPECT_GT(plain.detections_run(), 1u) << "the sequence should exercise top-ups";
 }
 
+// Pipelined, prepare() also computes the corner response the top-ups (forced here) use.
 TEST_F(KltTrackerTest, PrepareOnAnotherThreadDuringMatchGivesTheSameMatches) {
   const std::vector<FrameImage> frames = walk(6);
-  KltTracker plain = make(), pipelined = make();
+  KltTracker plain = make({{"min_tracks", 900}}), pipelined = make({{"min_tracks", 900}});
   pipelined.prepare(frames[0]);
   pipelined.prepare(frames[1]);
   for (size_t i = 1; i < frames.size(); ++i) {
@@ -175,7 +179,10 @@ TEST_F(KltTrackerTest, PrepareOnAnotherThreadDuringMatchGivesTheSameMatches) {
     if (ahead.joinable()) ahead.join();
     expect_identical(got, plain.match(frames[i - 1], frames[i]), "step " + std::to_string(i));
     EXPECT_EQ(pipelined.tracks().size(), plain.tracks().size());
+    for (size_t t = 0; t < plain.tracks().size(); ++t) ASSERT_EQ(pipelined.tracks()[t].pt, plain.tracks()[t].pt);
   }
+  EXPECT_GT(plain.detections_run(), 2u) << "the sequence should exercise top-ups";
+  EXPECT_EQ(pipelined.detections_run(), plain.detections_run());
 }
 
 TEST_F(KltTrackerTest, AKeyframesTracksAreFollowedIntoEachNewFrame) {
@@ -216,6 +223,39 @@ TEST_F(KltTrackerTest, PrevNeedNotBeTheLastCur) {
   expect_identical(matches, fresh.match(frames[1], frames[4]), "older prev");
   EXPECT_EQ(klt.detections_run(), detections + 1);
   EXPECT_GT(lvo::test::displacement_stats(matches, 4.5, 0.6, 0.3, 1024).fraction(), 0.9);
+}
+
+// KLT's top-up selects corners from a response computed ahead; it must pick exactly what
+// cv::goodFeaturesToTrack picks, on textured, noisy and tie-heavy (repeated pattern) images,
+// with masks full of holes, with and without a corner budget and a minimum distance.
+TEST(CornerSelection, PicksExactlyWhatGoodFeaturesToTrackPicks) {
+  SyntheticScene scene({1242, 128, 5.0, 3});
+  cv::Mat checker(128, 1242, CV_8UC1);
+  for (int y = 0; y < checker.rows; ++y)
+    for (int x = 0; x < checker.cols; ++x) checker.at<uint8_t>(y, x) = ((x / 8 + y / 8) % 2) ? 200 : 40;
+  cv::Mat noise(128, 1242, CV_8UC1);
+  cv::randu(noise, 0, 256);
+  size_t compared = 0;
+  for (const cv::Mat& image : {scene.render(0, 0, 1.0, 1), checker, noise}) {
+    cv::Mat holes(image.size(), CV_8UC1);
+    cv::randu(holes, 0, 10);
+    const cv::Mat mask = holes > 1;  // about 20 % of the pixels off
+    for (const cv::Mat& m : {cv::Mat(), mask})
+      for (int max_corners : {0, 300, 4000})
+        for (double min_distance : {0.0, 1.0, 8.0}) {
+          std::vector<cv::Point2f> expected, got;
+          std::vector<float> expected_q, got_q;
+          cv::goodFeaturesToTrack(image, expected, max_corners, 0.01, min_distance, m, expected_q, 3, 3, false, 0.04);
+          select_corners(corner_response(image), m, max_corners, 0.01, min_distance, got, got_q);
+          ASSERT_EQ(got.size(), expected.size()) << max_corners << " " << min_distance;
+          for (size_t i = 0; i < got.size(); ++i) {
+            ASSERT_EQ(got[i], expected[i]) << "corner " << i;
+            ASSERT_EQ(got_q[i], expected_q[i]) << "corner " << i;
+          }
+          compared += got.size();
+        }
+  }
+  EXPECT_GT(compared, 10000u);
 }
 
 }  // namespace
