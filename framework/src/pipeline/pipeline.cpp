@@ -237,9 +237,12 @@ struct Pipeline::Impl {
     if (r.deskewed && rejector.times_cur_s.size() == rejector.correspondences.size()) {
       input.time_cur_s = rejector.times_cur_s.data();
       const SweepVelocity& v = velocity_cur_applied;
+      const SweepVelocity& v_prev = velocity_ref_applied;
       for (int k = 0; k < 3; ++k) {
         input.deskew_velocity_cur[k] = v.angular_rad_per_s[k];
         input.deskew_velocity_cur[3 + k] = v.linear_m_per_s[k];
+        input.deskew_velocity_prev[k] = v_prev.angular_rad_per_s[k];
+        input.deskew_velocity_prev[3 + k] = v_prev.linear_m_per_s[k];
       }
     }
     const auto t0 = Clock::now();

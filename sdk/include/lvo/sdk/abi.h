@@ -188,6 +188,10 @@ typedef struct lvo_solve_input {
    *  rest (lvo_pose_out.sweep_velocity_correction). */
   const double* time_cur_s;
   double deskew_velocity_cur[6];  /**< (angular rad/s, linear m/s) in the cur frame, applied to scan_cur */
+  /** The same for scan_prev (its own frame). A point fired tau s after its scan's timestamp was
+   *  moved by Exp(angular * tau) p + linear * tau; a dense solver that projects points into the
+   *  organized grid undoes this to find the pixel a point was measured in. */
+  double deskew_velocity_prev[6];
 } lvo_solve_input;
 
 /** Output of a pose solver. */
