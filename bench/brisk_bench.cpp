@@ -1,6 +1,7 @@
-// BRISK detection on the real OS-2-128 intensity frame, padded and masked as the brisk frontend
-// does (issue 7): cv::BRISK's detect, its AGAST pass alone, and the description of the kept
-// features, to see where the frontend's time goes.
+// BRISK on the real OS-2-128 intensity frame, padded and masked as the brisk frontend does
+// (issue 7): cv::BRISK's detect against BriskDetector's (same keypoints), AGAST alone, the
+// description of the kept features, and the whole frontend per scan on plain cv::BRISK (the
+// frontend as the plugin builds it is BM_BriskFrontendPerScan in image_bench.cpp).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/features2d.hpp>
@@ -77,5 +78,26 @@ void BM_BriskCompute1000(benchmark::State& state) {
   state.counters["keypoints"] = static_cast<double>(kps.size());
 }
 BENCHMARK(BM_BriskCompute1000)->Unit(benchmark::kMillisecond);
+
+void BM_CvBriskFrontendPerScan(benchmark::State& state) {
+  LVO_BENCH_REQUIRE_DATA(state, d);
+  cv::setNumThreads(1);
+  const BriskConfig c;
+  DescriptorFrontend frontend(cv::BRISK::create(c.threshold, c.n_octaves, static_cast<float>(c.pattern_scale)),
+                              brisk_band_px(c), DescriptorFrontendConfig{});
+  PhotonProjector projector(PhotonChannel::kSignal, PhotonProjectorConfig{});
+  auto frame = [&](const LidarScan& scan, uint64_t id) {
+    const ProjectedImage& p = projector.project(make_scan_view(scan));
+    return FrameImage{id, p.image.clone(), p.mask.clone()};
+  };
+  FrameImage prev = frame(d->scan, 1), cur = frame(d->scan_yawed, 2);
+  uint64_t id = 10;
+  for (auto _ : state) {  // a new cur each call, as in a sequence
+    cur.id = id++;
+    benchmark::DoNotOptimize(frontend.match(prev, cur).size());
+    std::swap(prev, cur);
+  }
+}
+BENCHMARK(BM_CvBriskFrontendPerScan)->Unit(benchmark::kMillisecond);
 
 }  // namespace
