@@ -1,6 +1,7 @@
 #include "klt_tracker.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -70,6 +71,7 @@ void KltTracker::reset() {
   matches_.clear();
   next_id_ = 0;
   num_prev_ = detections_run_ = full_pyramid_retries_ = 0;
+  match_state_.top_ups = 0;
 }
 
 // LK can follow a point about half a window per level, doubling per level: the seam band must
@@ -100,13 +102,14 @@ KltTracker::PyramidPtr KltTracker::pyramid_of(const FrameImage& frame, int max_l
 }
 
 // The whole pyramid: it serves the predicted levels and the full-pyramid retry alike. On a
-// pipelined host (prepare() on another thread than match()) also the corner response that a
-// top-up in this frame would need: the projecting thread has time to spare, the matching thread
-// none. On one thread it would only add work for the frames that are never topped up.
+// pipelined host (prepare() on another thread than match()), while most calls top up, also
+// the corner response a top-up in this frame would need: the projecting thread has time to
+// spare, the matching thread none. Otherwise it would mostly add work for frames never topped up.
 void KltTracker::prepare(const FrameImage& frame) {
   if (frame.image.empty()) return;
-  const std::thread::id matcher = match_thread_.id.load();
-  const bool response = matcher != std::thread::id() && matcher != std::this_thread::get_id();
+  const std::thread::id matcher = match_state_.thread.load();
+  const bool response = matcher != std::thread::id() && matcher != std::this_thread::get_id() &&
+                        std::popcount(match_state_.top_ups.load()) >= 4;
   pyramids_.prepare(
       frame, [&](const Pyramid& c) { return c.max_level >= config_.pyramid_levels && (!response || !c.response.eig.empty()); },
       [&](const FrameImage& f) {
@@ -119,7 +122,7 @@ void KltTracker::prepare(const FrameImage& frame) {
 const std::vector<PixelMatch>& KltTracker::match(const FrameImage& prev, const FrameImage& cur,
                                                  const MotionPrediction& prediction) {
   require_same_size(prev, cur);
-  match_thread_.id = std::this_thread::get_id();
+  match_state_.thread = std::this_thread::get_id();
   matches_.clear();
   detect_ms_ = 0;
   if (cur.image.empty()) {
@@ -156,11 +159,13 @@ const std::vector<PixelMatch>& KltTracker::match(const FrameImage& prev, const F
     ++full_pyramid_retries_;
   }
   drop_crowded_tracks(cur.image.cols, cur.image.rows);
-  if (static_cast<int>(tracks_.size()) < config_.min_tracks || tracks_.empty()) {
+  const bool topped_up = static_cast<int>(tracks_.size()) < config_.min_tracks || tracks_.empty();
+  if (topped_up) {
     const auto t0 = std::chrono::steady_clock::now();
     top_up(cur, *cur_pyr);
     detect_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
+  match_state_.top_ups = ((match_state_.top_ups.load() << 1) | (topped_up ? 1u : 0u)) & 0xffu;
 
   tracks_frame_id_ = cur.id;
   tracks_size_ = cur.image.size();

@@ -77,13 +77,16 @@ class KltTracker {
     int max_level = -1;  // levels.size() covers 0 .. max_level
     CornerResponse response;  // of padded.image, for a top-up; computed ahead only when pipelined
   };
-  // The thread match() runs on; prepare() on another one means a pipelined host.
-  struct MatchThread {
-    std::atomic<std::thread::id> id{};
-    MatchThread() = default;
-    MatchThread(MatchThread&& o) noexcept : id(o.id.load()) {}
-    MatchThread& operator=(MatchThread&& o) noexcept {
-      id = o.id.load();
+  // What prepare() needs to know of match(): the thread it runs on (another one than prepare's
+  // means a pipelined host) and which of the last 8 calls topped up (bit 0 = the last one).
+  struct MatchState {
+    std::atomic<std::thread::id> thread{};
+    std::atomic<uint32_t> top_ups{0};
+    MatchState() = default;
+    MatchState(MatchState&& o) noexcept : thread(o.thread.load()), top_ups(o.top_ups.load()) {}
+    MatchState& operator=(MatchState&& o) noexcept {
+      thread = o.thread.load();
+      top_ups = o.top_ups.load();
       return *this;
     }
   };
@@ -106,7 +109,7 @@ class KltTracker {
   std::optional<uint64_t> reference_frame_id_;
   cv::Size reference_size_;
   FrameCache<Pyramid> pyramids_;
-  MatchThread match_thread_;
+  MatchState match_state_;
   std::vector<PixelMatch> matches_;
   uint64_t next_id_ = 0;
   size_t num_prev_ = 0, detections_run_ = 0, full_pyramid_retries_ = 0;
