@@ -7,10 +7,11 @@ add_executable(lvo_microbench
   ouster_bench.cpp
   image_bench.cpp
   brisk_bench.cpp
-  geometry_bench.cpp)
+  geometry_bench.cpp
+  p2plane_bench.cpp)
 target_compile_definitions(lvo_microbench PRIVATE LVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(lvo_microbench PRIVATE
-  lvo_framework lvo_projector_common lvo_frontend_common lvo_geometry_common
+  lvo_framework lvo_projector_common lvo_frontend_common lvo_geometry_common lvo_p2plane_core
   benchmark::benchmark lvo_warnings)
 add_custom_target(bench
   COMMAND lvo_microbench --benchmark_min_time=0.3 --benchmark_counters_tabular=true

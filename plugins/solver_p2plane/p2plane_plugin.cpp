@@ -47,8 +47,9 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
                           "(geometry-only demos; the features are then only the fallback)."),
         ParamSpec::Int("row_stride", 2, 1, 64, "px", "Dense term uses every row_stride-th row of the current scan."),
         ParamSpec::Int("col_stride", 4, 1, 256, "px", "... and every col_stride-th column; larger is faster, noisier."),
-        ParamSpec::Int("window_rows", 1, 0, 8, "px",
-                       "Association window: +-rows searched around the projected pixel for the nearest point."),
+        ParamSpec::Int("window_rows", 0, 0, 8, "px",
+                       "Association window: +-rows searched around the projected pixel for the point nearest to the "
+                       "ray; the beam model maps undistorted points to their own pixel, widen it for deskewed input."),
         ParamSpec::Int("window_cols", 1, 0, 16, "px", "Association window: +-columns."),
         ParamSpec::Double("min_range_m", 1.0, 0.0, 1000.0, "m",
                           "Nearer current-scan pixels are skipped (a handheld sensor's operator moves with it)."),
@@ -112,8 +113,9 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
     else if (!feature_problem) seed = fit.T_prev_cur;
     else throw lvo::sdk::InsufficientData("p2plane: no seed: " + *feature_problem);
 
+    set_previous_sweep(input);
     const lvo::p2plane::DenseResult dense =
-        solver_.solve(cloud_of(input.scan_prev), cloud_of(input.scan_cur), {pairs, subset_}, seed);
+        solver_.solve(cloud_of(input.scan_prev), cloud_of(input.scan_cur), {pairs, subset_}, seed, &prev_sweep_);
     if (dense.dense_ok) {
       lvo::sdk::to_array(dense.T_prev_cur.matrix(), out.T_prev_cur);
       out.rmse_m = dense.rmse_m;
@@ -210,6 +212,16 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
     return lvo::geometry::RigidMotion::from_matrix(T);
   }
 
+  /// How the host deskewed scan_prev (ABI 1.1 deskew_velocity_prev; zero when it did not).
+  void set_previous_sweep(const lvo_solve_input& input) {
+    prev_sweep_.clear();
+    const lvo_scan_view* prev = input.scan_prev;
+    if (!LVO_HAS_FIELD(&input, lvo_solve_input, deskew_velocity_prev) || prev == nullptr) return;
+    if (!LVO_HAS_FIELD(prev, lvo_scan_view, pixel_shift_by_row)) return;
+    prev_sweep_.set(input.deskew_velocity_prev, prev->column_timestamp_ns, prev->pixel_shift_by_row, prev->height,
+                    prev->width);
+  }
+
   /// The organized view of a scan, or an unusable one (null, empty, missing xyz/valid).
   static lvo::p2plane::OrganizedCloud cloud_of(const lvo_scan_view* scan) {
     lvo::p2plane::OrganizedCloud c;
@@ -227,6 +239,7 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
   bool use_weights_;
   lvo::geometry::DegeneracyLimits limits_;
   lvo::p2plane::PointToPlaneSolver solver_;
+  lvo::p2plane::SweepUndo prev_sweep_;
   lvo::geometry::AbiPointBuffer points_;
   std::vector<uint32_t> subset_;
 };

@@ -41,14 +41,14 @@ double fast_atan2(double y, double x) {
   return y < 0 ? -r : r;
 }
 
-BeamModel::RowFit BeamModel::fit_row(const OrganizedCloud& cloud, int row, int column_step) {
+BeamModel::RowFit BeamModel::fit_row(const OrganizedCloud& cloud, int row, int column_step, const SweepUndo* sweep) {
   h_scratch_.clear();
   z_scratch_.clear();
   offset_scratch_.clear();
   for (int col = 0; col < cloud.width; col += column_step) {
     const std::size_t i = cloud.index(row, col);
     if (!cloud.is_valid(i)) continue;
-    const Eigen::Vector3f p = cloud.point(i);
+    const Eigen::Vector3f p = sweep ? sweep->fired(cloud.point(i), row, col) : cloud.point(i);
     const double h = std::hypot(double{p.x()}, double{p.y()});
     if (!(h > kMinHorizontalM) || !std::isfinite(p.z())) continue;
     h_scratch_.push_back(h);
@@ -96,14 +96,14 @@ void BeamModel::fill_weak_rows(std::vector<RowFit>& rows) {
   }
 }
 
-bool BeamModel::fit(const OrganizedCloud& cloud, int column_step) {
+bool BeamModel::fit(const OrganizedCloud& cloud, int column_step, const SweepUndo* sweep) {
   fitted_ = false;
   height_ = cloud.height;
   width_ = cloud.width;
   if (!cloud.usable()) return false;
   column_step = std::max(1, column_step);
   std::vector<RowFit> rows(static_cast<std::size_t>(height_));
-  for (int row = 0; row < height_; ++row) rows[static_cast<std::size_t>(row)] = fit_row(cloud, row, column_step);
+  for (int row = 0; row < height_; ++row) rows[static_cast<std::size_t>(row)] = fit_row(cloud, row, column_step, sweep);
   fill_weak_rows(rows);
   std::vector<int> known;
   for (int row = 0; row < height_; ++row)

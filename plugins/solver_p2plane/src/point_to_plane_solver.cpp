@@ -65,6 +65,15 @@ void PointToPlaneSolver::associate(const RigidMotion& T, int stride) {
     int row = 0, col = 0;
     double row_f = 0, col_f = 0;
     if (!beams_.project(s.cast<double>(), row, col, row_f, col_f)) continue;
+    // A deskewed reference: the pixel is where s would have been measured, i.e. s moved back
+    // by the deskew of the column it projects to; two fixed-point steps (the firing time
+    // changes slowly with the column).
+    if (prev_sweep_ && prev_sweep_->active()) {
+      bool in_view = true;
+      for (int k = 0; k < 2 && in_view; ++k)
+        in_view = beams_.project(prev_sweep_->fired(s, row, col).cast<double>(), row, col, row_f, col_f);
+      if (!in_view) continue;
+    }
     // The previous point within the window closest to the RAY through s (projective
     // association; no k-d tree). Not the 3D-nearest: range noise is along the beams, and picking
     // the candidate whose noise brings it nearest to s would pull every residual towards zero at
@@ -127,7 +136,11 @@ void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, 
     Vector6d J;
     J.head<3>() = s.cross(a.n_prev);
     J.tail<3>() = a.n_prev;
-    ne.H.selfadjointView<Eigen::Upper>().rankUpdate(J, w);
+    // H += w J J^T on the upper triangle only (the lower is mirrored in solve_step).
+    for (int a = 0; a < 6; ++a) {
+      const double wa = w * J[a];
+      for (int b = a; b < 6; ++b) ne.H(a, b) += wa * J[b];
+    }
     ne.g.noalias() += (w * r) * J;
     ne.weight_sum += w;
     ++ne.dense;
@@ -193,14 +206,15 @@ PointToPlaneSolver::Step PointToPlaneSolver::solve_step(const NormalEquations& n
 }
 
 DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const OrganizedCloud& cur, const FeatureTerms& features,
-                                      const RigidMotion& seed) {
+                                      const RigidMotion& seed, const SweepUndo* prev_sweep) {
   DenseResult result;
   result.T_prev_cur = seed;
+  prev_sweep_ = prev_sweep;
   if (!prev.usable() || !cur.usable()) {
     result.failure = "no organized scans";
     return result;
   }
-  if (!beams_.fit(prev)) {
+  if (!beams_.fit(prev, 8, prev_sweep)) {
     result.failure = "too few returns to model the previous scan's beams";
     return result;
   }

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "lvo/p2plane/organized_cloud.hpp"
+#include "lvo/p2plane/sweep_undo.hpp"
 
 namespace lvo::p2plane {
 
@@ -23,8 +24,9 @@ double fast_atan2(double y, double x);
 class BeamModel {
  public:
   /// Fits the model from every column_step-th column; false when fewer than two rows have enough
-  /// returns (nothing then projects).
-  bool fit(const OrganizedCloud& cloud, int column_step = 8);
+  /// returns (nothing then projects). With `sweep` (a deskewed cloud) the points are fitted as
+  /// fired, so the model is the measurement grid's.
+  bool fit(const OrganizedCloud& cloud, int column_step = 8, const SweepUndo* sweep = nullptr);
   bool fitted() const { return fitted_; }
 
   /// Pixel whose beam passes closest to sensor-frame point p; false outside the vertical field
@@ -46,7 +48,7 @@ class BeamModel {
     int count = 0;
     double mean_h_m = 0, mean_z_m = 0;
   };
-  RowFit fit_row(const OrganizedCloud& cloud, int row, int column_step);
+  RowFit fit_row(const OrganizedCloud& cloud, int row, int column_step, const SweepUndo* sweep);
   void fill_weak_rows(std::vector<RowFit>& rows);
   void build_row_lookup();
   /// f(r) = z of row r's cone at horizontal distance h minus z: decreasing in r.

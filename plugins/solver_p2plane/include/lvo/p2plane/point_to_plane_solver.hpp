@@ -25,6 +25,7 @@
 #include "lvo/p2plane/dense_samples.hpp"
 #include "lvo/p2plane/organized_cloud.hpp"
 #include "lvo/p2plane/plane_normals.hpp"
+#include "lvo/p2plane/sweep_undo.hpp"
 
 namespace lvo::p2plane {
 
@@ -34,10 +35,10 @@ struct SolverOptions {
   SampleOptions samples;
   NormalOptions normals;
   /// Association window around the projected pixel. On undistorted scans the beam model maps a
-  /// point to its own pixel exactly, so +-1 only covers the subpixel position; motion-deskewed
+  /// point to its own pixel exactly, so +-1 column only covers the rounding; motion-deskewed
   /// points are off their pixel's nominal ray by up to the sweep's displacement, and the nearest
   /// point on the same plane within the window still gives the right point-to-plane residual.
-  int window_rows = 1;
+  int window_rows = 0;
   int window_cols = 1;
   double max_distance_m = 0.5;  ///< associations further apart (3D) are dropped
   DenseKernel kernel = DenseKernel::geman_mcclure;
@@ -82,8 +83,9 @@ class PointToPlaneSolver {
   explicit PointToPlaneSolver(const SolverOptions& options) : options_(options) {}
 
   /// Refines `seed`. Never throws on degenerate input: dense_ok = false and T = seed instead.
+  /// `prev_sweep`: how `prev` was motion-deskewed (null or inactive: it was not).
   DenseResult solve(const OrganizedCloud& prev, const OrganizedCloud& cur, const FeatureTerms& features,
-                    const geometry::RigidMotion& seed);
+                    const geometry::RigidMotion& seed, const SweepUndo* prev_sweep = nullptr);
 
   const SolverOptions& options() const { return options_; }
 
@@ -123,6 +125,7 @@ class PointToPlaneSolver {
   BeamModel beams_;
   PlaneNormals normals_;
   OrganizedCloud prev_;
+  const SweepUndo* prev_sweep_ = nullptr;  ///< set for the duration of solve()
   std::vector<Eigen::Vector3d> samples_m_;
   std::vector<Association> associations_;
   double lever_arm_m_ = 1.0;  ///< RMS range of the samples: converts rotation to metres
