@@ -18,7 +18,7 @@ foreach(c ${_cases})
   list(APPEND _fixture_targets ${t})
 endforeach()
 
-add_executable(lvo_abi_tests abi_test.cpp)
+add_executable(lvo_abi_tests abi_test.cpp prepare_trampoline_test.cpp)
 target_link_libraries(lvo_abi_tests PRIVATE lvo_test_support lvo_framework GTest::gtest_main lvo_warnings)
 target_compile_definitions(lvo_abi_tests PRIVATE LVO_FIXTURE_DIR="${LVO_FIXTURE_DIR}")
 add_dependencies(lvo_abi_tests ${_fixture_targets})
