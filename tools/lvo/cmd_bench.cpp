@@ -22,7 +22,7 @@ const std::vector<OptionSpec>& bench_options() {
       {"meta", 'm', true, "metadata JSON (default: <input stem>.json next to the input)", "JSON"},
       {"output", 'o', true, "also write the results as JSON to this file", "JSON"},
       {"repeat", 0, true, "passes over the input, pipeline reset between passes (default 1)", "N"},
-      {"threads", 0, true, "1 (default) or 2: decode/project of scan k+1 overlaps the rest of scan k, and OpenCV's pool has 2 threads", "T"},
+      {"threads", 0, true, "1 (default) or 2: decode, projection and detection (frontend prepare) of scan k+1 overlap the rest of scan k, and OpenCV's pool has 2 threads", "T"},
       {"max-scans", 0, true, "use at most N scans of the input per pass (default: all)", "N"},
       {"stream", 0, false, "decode from the input in every pass like `lvo run` (default: scans preloaded)", ""},
       {"synthetic-yaw", 0, true, "single-scan input: make a sequence rotating it K columns per scan", "K"},
@@ -41,7 +41,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
     std::printf("usage: lvo bench -c CONFIG -i INPUT [--repeat N] [--threads T] [-o bench.json]\n\n"
                 "Runs the pipeline on the input and prints per-stage median / p95 / mean ms per scan (decode,\n"
                 "project, detect, match, lift, reject, solve, total), scans/s, CPU time and peak RSS. OpenCV's\n"
-                "thread pool is set to --threads (cv::setNumThreads), so --threads 1 is one core.\n\n%s",
+                "thread pool is set to --threads (cv::setNumThreads), so --threads 1 is one core. The log line\n"
+                "'CPU ms per scan' splits the work into the two pipelined stages and bounds the 2-thread speedup.\n\n%s",
                 format_options(bench_options()).c_str());
     return 0;
   }
