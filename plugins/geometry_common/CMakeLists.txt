@@ -7,7 +7,8 @@ add_library(lvo_geometry_common STATIC
   src/point_spread.cpp
   src/umeyama.cpp
   src/robust_refine.cpp
-  src/ransac.cpp)
+  src/ransac.cpp
+  src/sweep_velocity_refine.cpp)
 set_target_properties(lvo_geometry_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(lvo_geometry_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lvo_geometry_common PUBLIC Eigen3::Eigen PRIVATE lvo_warnings)

@@ -16,7 +16,7 @@
 #include "lvo/geometry/umeyama.hpp"
 #include "lvo/sdk/eigen.hpp"
 #include "lvo/sdk/plugin.hpp"
-#include "sweep_velocity_refine.hpp"
+#include "lvo/geometry/sweep_velocity_refine.hpp"
 
 namespace {
 

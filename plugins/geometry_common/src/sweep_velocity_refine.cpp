@@ -1,4 +1,4 @@
-#include "sweep_velocity_refine.hpp"
+#include "lvo/geometry/sweep_velocity_refine.hpp"
 
 #include <cmath>
 #include <vector>
