@@ -7,6 +7,7 @@ add_library(lvo_p2plane_core STATIC
   src/plane_normals.cpp
   src/dense_samples.cpp
   src/sweep_undo.cpp
+  src/current_sweep.cpp
   src/point_to_plane_solver.cpp)
 set_target_properties(lvo_p2plane_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(lvo_p2plane_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -18,6 +18,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,13 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
         ParamSpec::Double("max_correction_m", 0.5, 0.0, 100.0, "m",
                           "A dense result further from the seed is not trusted (feature solution instead)."),
         ParamSpec::Double("max_correction_deg", 5.0, 0.0, 180.0, "deg", "... or turned more than this."),
+        ParamSpec::Bool("continuous_time", true,
+                        "With runner.deskew: also estimate the current sweep's velocity (what the host's guess missed: "
+                        "a hand-held sensor pitches and rolls within one sweep) and report it back."),
+        ParamSpec::Double("sweep_prior_deg_per_s", 30.0, 0.01, 1e4, "deg/s",
+                          "Continuous time: how far the sweep's angular velocity may leave the host's guess without evidence."),
+        ParamSpec::Double("sweep_prior_m_per_s", 0.05, 1e-6, 100.0, "m/s",
+                          "... and its linear velocity (small: within one sweep it trades off against the step's translation)."),
         ParamSpec::Int("min_correspondences", 6, 3, 1000000, "",
                        "Feature seed: fewer usable pairs is no seed (as umeyama)."),
         ParamSpec::Double("min_condition", 1e-3, 0.0, 1.0, "",
@@ -96,6 +104,7 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
 
   explicit PointToPlaneSolverPlugin(const lvo::sdk::Params& params)
       : seed_from_hint_(params.get_string("seed") == "hint"),
+        continuous_time_(params.get_bool("continuous_time")),
         use_weights_(params.get_bool("use_weights")),
         limits_(limits_from(params)),
         solver_(options_from(params)) {}
@@ -113,14 +122,23 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
     else if (!feature_problem) seed = fit.T_prev_cur;
     else throw lvo::sdk::InsufficientData("p2plane: no seed: " + *feature_problem);
 
-    set_previous_sweep(input);
+    set_sweeps(input, out);
+    lvo::p2plane::FeatureTerms features{pairs, subset_};
+    if (cur_sweep_.active()) features.time_cur_s = std::span<const double>(input.time_cur_s, input.count);
     const lvo::p2plane::DenseResult dense =
-        solver_.solve(cloud_of(input.scan_prev), cloud_of(input.scan_cur), {pairs, subset_}, seed, &prev_sweep_);
+        solver_.solve(cloud_of(input.scan_prev), cloud_of(input.scan_cur), features, seed, &prev_sweep_, &cur_sweep_);
     if (dense.dense_ok) {
       lvo::sdk::to_array(dense.T_prev_cur.matrix(), out.T_prev_cur);
       out.rmse_m = dense.rmse_m;
       out.condition = dense.condition;
       out.num_used = dense.associations + dense.features_used;
+      if (dense.has_sweep_velocity) {
+        out.has_sweep_velocity = 1;
+        for (int k = 0; k < 3; ++k) {
+          out.sweep_velocity_correction[k] = dense.angular_correction_rad_per_s[k];
+          out.sweep_velocity_correction[3 + k] = dense.linear_correction_m_per_s[k];
+        }
+      }
       return;
     }
     if (feature_problem)
@@ -173,6 +191,8 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
     o.degenerate_eigenvalue_ratio = params.get_double("degenerate_eigenvalue_ratio");
     o.max_correction_m = params.get_double("max_correction_m");
     o.max_correction_rad = params.get_double("max_correction_deg") * kDegToRad;
+    o.sweep_prior_angular_rad_per_s = params.get_double("sweep_prior_deg_per_s") * kDegToRad;
+    o.sweep_prior_linear_m_per_s = params.get_double("sweep_prior_m_per_s");
     return o;
   }
 
@@ -212,14 +232,22 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
     return lvo::geometry::RigidMotion::from_matrix(T);
   }
 
-  /// How the host deskewed scan_prev (ABI 1.1 deskew_velocity_prev; zero when it did not).
-  void set_previous_sweep(const lvo_solve_input& input) {
+  /// How the host deskewed the scans (ABI 1.1 deskew_velocity_prev / _cur, given with
+  /// time_cur_s only when it did); the current sweep is estimated only if continuous_time and
+  /// the host can take the correction back (lvo_pose_out.sweep_velocity_correction).
+  void set_sweeps(const lvo_solve_input& input, const lvo_pose_out& out) {
     prev_sweep_.clear();
+    cur_sweep_.clear();
+    if (!LVO_HAS_FIELD(&input, lvo_solve_input, deskew_velocity_prev) || input.time_cur_s == nullptr) return;
     const lvo_scan_view* prev = input.scan_prev;
-    if (!LVO_HAS_FIELD(&input, lvo_solve_input, deskew_velocity_prev) || prev == nullptr) return;
-    if (!LVO_HAS_FIELD(prev, lvo_scan_view, pixel_shift_by_row)) return;
-    prev_sweep_.set(input.deskew_velocity_prev, prev->column_timestamp_ns, prev->pixel_shift_by_row, prev->height,
-                    prev->width);
+    const lvo_scan_view* cur = input.scan_cur;
+    if (prev && LVO_HAS_FIELD(prev, lvo_scan_view, pixel_shift_by_row))
+      prev_sweep_.set(input.deskew_velocity_prev, prev->column_timestamp_ns, prev->pixel_shift_by_row, prev->height,
+                      prev->width);
+    if (continuous_time_ && cur && LVO_HAS_FIELD(cur, lvo_scan_view, pixel_shift_by_row) &&
+        LVO_HAS_FIELD(&out, lvo_pose_out, sweep_velocity_correction))
+      cur_sweep_.set(input.deskew_velocity_cur, cur->column_timestamp_ns, cur->pixel_shift_by_row, cur->height,
+                     cur->width);
   }
 
   /// The organized view of a scan, or an unusable one (null, empty, missing xyz/valid).
@@ -236,10 +264,12 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
   }
 
   bool seed_from_hint_;
+  bool continuous_time_;
   bool use_weights_;
   lvo::geometry::DegeneracyLimits limits_;
   lvo::p2plane::PointToPlaneSolver solver_;
   lvo::p2plane::SweepUndo prev_sweep_;
+  lvo::p2plane::CurrentSweep cur_sweep_;
   lvo::geometry::AbiPointBuffer points_;
   std::vector<uint32_t> subset_;
 };

@@ -5,11 +5,11 @@
 
 namespace lvo::p2plane {
 
-void select_dense_samples(const OrganizedCloud& cur, const SampleOptions& options, std::vector<Eigen::Vector3d>& points_m) {
-  points_m.clear();
+void select_dense_samples(const OrganizedCloud& cur, const SampleOptions& options, std::vector<DenseSample>& samples) {
+  samples.clear();
   if (!cur.usable()) return;
   const int row_stride = std::max(1, options.row_stride), col_stride = std::max(1, options.col_stride);
-  points_m.reserve(cur.size() / static_cast<std::size_t>(row_stride * col_stride) + 1);
+  samples.reserve(cur.size() / static_cast<std::size_t>(row_stride * col_stride) + 1);
   auto continuous = [&](std::size_t j, float range) {
     return cur.is_valid(j) && std::abs(cur.range(j) - range) <= options.max_depth_jump_fraction * range;
   };
@@ -25,7 +25,7 @@ void select_dense_samples(const OrganizedCloud& cur, const SampleOptions& option
         continue;
       const Eigen::Vector3f p = cur.point(i);
       if (!p.allFinite()) continue;
-      points_m.push_back(p.cast<double>());
+      samples.push_back({p.cast<double>(), row, col});
     }
   }
 }

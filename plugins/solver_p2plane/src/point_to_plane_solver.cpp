@@ -53,15 +53,18 @@ RigidMotion apply_left_increment(const RigidMotion& T, const Eigen::Matrix<doubl
   return out;
 }
 
+Eigen::Vector3d PointToPlaneSolver::sample_point(std::size_t k) const {
+  return continuous_time() ? cur_sweep_->redo(samples_[k].p_m, sample_column_[k]) : samples_[k].p_m;
+}
+
 void PointToPlaneSolver::associate(const RigidMotion& T, int stride) {
   associations_.clear();
   const float max_d2 = static_cast<float>(options_.max_distance_m * options_.max_distance_m);
   const int wr = options_.window_rows, wc = options_.window_cols;
   const Eigen::Matrix3f R = T.R_prev_cur.cast<float>();
   const Eigen::Vector3f t = T.t_prev_cur.cast<float>();
-  for (std::size_t k = 0; k < samples_m_.size(); k += static_cast<std::size_t>(stride)) {
-    const Eigen::Vector3d& p = samples_m_[k];
-    const Eigen::Vector3f s = R * p.cast<float>() + t;  // the sample in the previous frame
+  for (std::size_t k = 0; k < samples_.size(); k += static_cast<std::size_t>(stride)) {
+    const Eigen::Vector3f s = R * sample_point(k).cast<float>() + t;  // the sample in the previous frame
     int row = 0, col = 0;
     double row_f = 0, col_f = 0;
     if (!beams_.project(s.cast<double>(), row, col, row_f, col_f)) continue;
@@ -107,7 +110,7 @@ void PointToPlaneSolver::associate(const RigidMotion& T, int stride) {
     // motion). On a plane the interpolated point lies on the plane near the ray of s.
     Eigen::Vector3f q = prev_.point(best);
     interpolate_at(row_f, col_f, q);
-    associations_.push_back({p, q.cast<double>(), n->cast<double>()});
+    associations_.push_back({static_cast<uint32_t>(k), q.cast<double>(), n->cast<double>()});
   }
 }
 
@@ -128,20 +131,32 @@ bool PointToPlaneSolver::interpolate_at(double row_f, double col_f, Eigen::Vecto
 
 void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, NormalEquations& ne) const {
   const double inlier_gate_m = 3.0 * options_.kernel_scale_end_m;
+  const bool ct = continuous_time();
+  const int dim = ct ? kDim : 6;
+  VectorNd J = VectorNd::Zero();
   for (const Association& a : associations_) {
-    const Eigen::Vector3d s = T.apply(a.p_cur_m);
+    const Eigen::Vector3d p = sample_point(a.sample);
+    const Eigen::Vector3d s = T.apply(p);
     const double r = a.n_prev.dot(s - a.q_prev_m);  // point-to-plane residual, metres
     const double w = dense_weight(options_.kernel, r, scale_m);
-    // d r / d xi for T <- Exp(xi) T: (s x n, n).
-    Vector6d J;
+    // d r / d xi for T <- Exp(xi) T: (s x n, n); for the sweep correction, with a = R^T n and
+    // q the rotated raw point: tau (q x a), tau a.
     J.head<3>() = s.cross(a.n_prev);
-    J.tail<3>() = a.n_prev;
-    // H += w J J^T on the upper triangle only (the lower is mirrored in solve_step).
-    for (int a = 0; a < 6; ++a) {
-      const double wa = w * J[a];
-      for (int b = a; b < 6; ++b) ne.H(a, b) += wa * J[b];
+    J.segment<3>(3) = a.n_prev;
+    if (ct) {
+      const std::size_t m = sample_column_[a.sample];
+      const double tau = cur_sweep_->tau_s(m);
+      const Eigen::Vector3d n_cur = T.R_prev_cur.transpose() * a.n_prev;
+      const Eigen::Vector3d q = p - cur_sweep_->linear_part(tau);
+      J.segment<3>(6) = tau * q.cross(n_cur);
+      J.segment<3>(9) = tau * n_cur;
     }
-    ne.g.noalias() += (w * r) * J;
+    // H += w J J^T on the upper triangle only (mirrored in solve_step).
+    for (int i = 0; i < dim; ++i) {
+      const double wi = w * J[i];
+      for (int j = i; j < dim; ++j) ne.H(i, j) += wi * J[j];
+    }
+    ne.g.head(dim).noalias() += (w * r) * J.head(dim);
     ne.weight_sum += w;
     ++ne.dense;
     if (std::abs(r) <= inlier_gate_m) {
@@ -154,19 +169,26 @@ void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, 
 void PointToPlaneSolver::accumulate_features(const FeatureTerms& features, const RigidMotion& T,
                                              NormalEquations& ne) const {
   if (!(options_.feature_weight > 0.0)) return;
+  const bool ct = continuous_time() && features.time_cur_s.size() == features.pairs.size();
+  Eigen::Matrix<double, 3, kDim> J = Eigen::Matrix<double, 3, kDim>::Zero();
   for (const uint32_t i : features.indices) {
     const double w_pair = options_.use_feature_weights ? features.pairs.weight_of(i) : 1.0;
     if (!(w_pair > 0.0) || !std::isfinite(w_pair)) continue;
-    const Eigen::Vector3d s = T.apply(features.pairs.p_cur_m[i]);
+    const double tau = ct ? features.time_cur_s[i] : 0.0;
+    const Eigen::Vector3d p = ct ? cur_sweep_->redo_at(features.pairs.p_cur_m[i], tau) : features.pairs.p_cur_m[i];
+    const Eigen::Vector3d s = T.apply(p);
     const Eigen::Vector3d e = s - features.pairs.p_prev_m[i];  // point-to-point residual
     if (!e.allFinite()) continue;
     const double norm = e.norm();
     const double k = options_.feature_kernel_scale_m;
     const double w = options_.feature_weight * w_pair * (norm <= k ? 1.0 : k / norm);  // Huber IRLS
-    // d e / d xi = [-[s]x, I].
-    Eigen::Matrix<double, 3, 6> J;
+    // d e / d xi = [-[s]x, I, -tau R [q]x, tau R].
     J.leftCols<3>() = -skew(s);
-    J.rightCols<3>().setIdentity();
+    J.middleCols<3>(3).setIdentity();
+    if (ct) {
+      J.middleCols<3>(6) = -tau * T.R_prev_cur * skew(p - cur_sweep_->linear_part(tau));
+      J.middleCols<3>(9) = tau * T.R_prev_cur;
+    }
     ne.H.noalias() += w * J.transpose() * J;
     ne.g.noalias() += w * J.transpose() * e;
     ne.weight_sum += 3.0 * w;
@@ -176,40 +198,63 @@ void PointToPlaneSolver::accumulate_features(const FeatureTerms& features, const
 
 PointToPlaneSolver::Step PointToPlaneSolver::solve_step(const NormalEquations& ne) const {
   Step step;
-  // Scale rotations by the lever arm so that both blocks are metres, and normalise by the
-  // weight: eigenvalues are then comparable between scans (1/3 per axis for isotropic normals).
-  Vector6d S;
-  S << Eigen::Vector3d::Constant(1.0 / lever_arm_m_), Eigen::Vector3d::Ones();
-  Matrix6d H = ne.H.selfadjointView<Eigen::Upper>();
-  if (!(ne.weight_sum > 0.0) || !H.allFinite() || !ne.g.allFinite()) return step;
-  const Matrix6d Hs = S.asDiagonal() * H * S.asDiagonal() / ne.weight_sum;
-  const Vector6d gs = S.asDiagonal() * ne.g / ne.weight_sum;
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(Hs);
+  const bool ct = continuous_time();
+  // Units: rotations times the lever arm are metres; a velocity correction times the RMS firing
+  // time (~ sweep / sqrt(3)) is a displacement too. Normalised by the weight, the eigenvalues
+  // are comparable between scans (1/3 per axis for isotropic normals).
+  const double tau_rms_s = 0.1 / std::sqrt(3.0);
+  VectorNd S;
+  S << Eigen::Vector3d::Constant(1.0 / lever_arm_m_), Eigen::Vector3d::Ones(),
+      Eigen::Vector3d::Constant(1.0 / (lever_arm_m_ * tau_rms_s)), Eigen::Vector3d::Constant(1.0 / tau_rms_s);
+  MatrixNd H = ne.H.selfadjointView<Eigen::Upper>();
+  VectorNd g = ne.g;
+  if (ct) {
+    // Prior pulling the correction to its current value's zero: one residual of the end kernel
+    // scale per prior sigma (H += (sigma_r / sigma_prior)^2 I, g += same * correction).
+    const double pa = std::pow(options_.kernel_scale_end_m / options_.sweep_prior_angular_rad_per_s, 2);
+    const double pl = std::pow(options_.kernel_scale_end_m / options_.sweep_prior_linear_m_per_s, 2);
+    for (int k = 0; k < 3; ++k) {
+      H(6 + k, 6 + k) += pa;
+      H(9 + k, 9 + k) += pl;
+      g[6 + k] += pa * cur_sweep_->angular_correction()[k];
+      g[9 + k] += pl * cur_sweep_->linear_correction()[k];
+    }
+  }
+  if (!(ne.weight_sum > 0.0) || !H.allFinite() || !g.allFinite()) return step;
+  const int dim = ct ? kDim : 6;
+  const Eigen::MatrixXd Hs = S.head(dim).asDiagonal() * H.topLeftCorner(dim, dim) * S.head(dim).asDiagonal() / ne.weight_sum;
+  const Eigen::VectorXd gs = S.head(dim).asDiagonal() * g.head(dim) / ne.weight_sum;
+  // Condition of the pose block alone (what `condition` reports).
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> pose_eig(Hs.topLeftCorner<6, 6>(), Eigen::EigenvaluesOnly);
+  if (pose_eig.info() == Eigen::Success && pose_eig.eigenvalues()[5] > 0.0)
+    step.condition = std::clamp(pose_eig.eigenvalues()[0] / pose_eig.eigenvalues()[5], 0.0, 1.0);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hs);
   if (eig.info() != Eigen::Success) return step;
-  const Vector6d lambda = eig.eigenvalues();  // ascending
-  const double lambda_max = lambda[5];
+  const Eigen::VectorXd& lambda = eig.eigenvalues();  // ascending
+  const double lambda_max = lambda[dim - 1];
   if (!(lambda_max > 0.0)) return step;
-  step.condition = std::clamp(lambda[0] / lambda_max, 0.0, 1.0);
   // Gauss-Newton step restricted to the well-observed eigen-directions (solution remapping).
-  Vector6d xs = Vector6d::Zero();
-  for (int k = 0; k < 6; ++k) {
+  Eigen::VectorXd xs = Eigen::VectorXd::Zero(dim);
+  for (int k = 0; k < dim; ++k) {
     if (lambda[k] < options_.degenerate_eigenvalue_ratio * lambda_max) {
       ++step.degenerate;
       continue;
     }
-    const Vector6d v = eig.eigenvectors().col(k);
+    const Eigen::VectorXd v = eig.eigenvectors().col(k);
     xs -= (v.dot(gs) / lambda[k]) * v;
   }
-  step.xi = S.asDiagonal() * xs;
+  step.xi.head(dim) = S.head(dim).asDiagonal() * xs;
   step.finite = step.xi.allFinite();
   return step;
 }
 
 DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const OrganizedCloud& cur, const FeatureTerms& features,
-                                      const RigidMotion& seed, const SweepUndo* prev_sweep) {
+                                      const RigidMotion& seed, const SweepUndo* prev_sweep, CurrentSweep* cur_sweep) {
   DenseResult result;
   result.T_prev_cur = seed;
   prev_sweep_ = prev_sweep;
+  cur_sweep_ = cur_sweep;
+  if (continuous_time()) cur_sweep_->set_correction(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   if (!prev.usable() || !cur.usable()) {
     result.failure = "no organized scans";
     return result;
@@ -220,15 +265,18 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
   }
   prev_ = prev;
   normals_.reset(prev, options_.normals);
-  select_dense_samples(cur, options_.samples, samples_m_);
-  if (samples_m_.size() < options_.min_associations) {
+  select_dense_samples(cur, options_.samples, samples_);
+  sample_column_.clear();
+  if (continuous_time())
+    for (const DenseSample& d : samples_) sample_column_.push_back(static_cast<uint32_t>(cur_sweep_->column(d.row, d.col)));
+  if (samples_.size() < options_.min_associations) {
     result.failure = format_failure("%.0f usable pixels in the current scan, %.0f needed",
-                                    static_cast<double>(samples_m_.size()), static_cast<double>(options_.min_associations));
+                                    static_cast<double>(samples_.size()), static_cast<double>(options_.min_associations));
     return result;
   }
   double sq_range = 0.0;
-  for (const Eigen::Vector3d& p : samples_m_) sq_range += p.squaredNorm();
-  lever_arm_m_ = std::max(1.0, std::sqrt(sq_range / static_cast<double>(samples_m_.size())));
+  for (const DenseSample& d : samples_) sq_range += d.p_m.squaredNorm();
+  lever_arm_m_ = std::max(1.0, std::sqrt(sq_range / static_cast<double>(samples_.size())));
 
   RigidMotion T = seed;
   double scale_m = std::max(options_.kernel_scale_start_m, options_.kernel_scale_end_m);
@@ -259,9 +307,14 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
       result.failure = "the normal equations are not finite";
       return result;
     }
-    T = apply_left_increment(T, step.xi);
+    T = apply_left_increment(T, step.xi.head<6>());
+    if (continuous_time())
+      cur_sweep_->set_correction(cur_sweep_->angular_correction() + step.xi.segment<3>(6),
+                                 cur_sweep_->linear_correction() + step.xi.segment<3>(9));
     result.iterations = it + 1;
-    const double step_rotation_rad = step.xi.head<3>().norm(), step_translation_m = step.xi.tail<3>().norm();
+    // A velocity correction moves the points by up to a sweep's worth of it.
+    const double step_rotation_rad = step.xi.head<3>().norm() + 0.1 * step.xi.segment<3>(6).norm();
+    const double step_translation_m = step.xi.segment<3>(3).norm() + 0.1 * step.xi.segment<3>(9).norm();
     reassociate = step_translation_m + lever_arm_m_ * step_rotation_rad > kReassociateStepM;
     const bool at_end_scale = scale_m <= options_.kernel_scale_end_m;
     if (at_end_scale && stride == 1 && step_rotation_rad < options_.convergence_rotation_rad &&
@@ -289,6 +342,11 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
   result.rmse_m = std::sqrt(ne.inlier_sq_sum_m2 / static_cast<double>(ne.inliers));
   result.condition = step.condition;
   result.degenerate_directions = step.degenerate;
+  if (continuous_time()) {
+    result.has_sweep_velocity = true;
+    result.angular_correction_rad_per_s = cur_sweep_->angular_correction();
+    result.linear_correction_m_per_s = cur_sweep_->linear_correction();
+  }
   return result;
 }
 

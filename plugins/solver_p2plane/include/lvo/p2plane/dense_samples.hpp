@@ -21,8 +21,12 @@ struct SampleOptions {
   double max_depth_jump_fraction = 0.1;
 };
 
-/// Fills points_m (sensor frame of `cur`) with the selected pixels' xyz; empty if the cloud is
-/// unusable.
-void select_dense_samples(const OrganizedCloud& cur, const SampleOptions& options, std::vector<Eigen::Vector3d>& points_m);
+struct DenseSample {
+  Eigen::Vector3d p_m;  ///< xyz in the sensor frame of `cur`
+  int row = 0, col = 0;
+};
+
+/// Fills `samples` with the selected pixels; empty if the cloud is unusable.
+void select_dense_samples(const OrganizedCloud& cur, const SampleOptions& options, std::vector<DenseSample>& samples);
 
 }  // namespace lvo::p2plane

@@ -15,6 +15,7 @@
 // Zhang, Kaess & Singh, ICRA 2016), so a degenerate geometry keeps the seed there instead of
 // following noise.
 #include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@
 
 #include "lvo/geometry/rigid_motion.hpp"
 #include "lvo/p2plane/beam_model.hpp"
+#include "lvo/p2plane/current_sweep.hpp"
 #include "lvo/p2plane/dense_samples.hpp"
 #include "lvo/p2plane/organized_cloud.hpp"
 #include "lvo/p2plane/plane_normals.hpp"
@@ -56,12 +58,17 @@ struct SolverOptions {
   double degenerate_eigenvalue_ratio = 1e-3;
   double max_correction_m = 0.5;    ///< the dense result may move this far from the seed ...
   double max_correction_rad = 0.087;  ///< ... and turn this much, or it is not trusted
+  /// Continuous time (with an active CurrentSweep): how far the sweep velocity may leave the
+  /// host's guess without evidence (a prior of one residual of kernel_scale_end_m per sigma).
+  double sweep_prior_angular_rad_per_s = 0.5;
+  double sweep_prior_linear_m_per_s = 0.05;
 };
 
 /// Feature correspondences (PointPairs: p_prev = T p_cur) and the subset to use.
 struct FeatureTerms {
   geometry::PointPairs pairs;
   geometry::IndexSpan indices;
+  std::span<const double> time_cur_s = {};  ///< firing time of each p_cur (continuous time), or empty
 };
 
 struct DenseResult {
@@ -76,6 +83,9 @@ struct DenseResult {
   /// RMS sample range (so both blocks are in metres): 0 = some direction is not observed.
   double condition = 0.0;
   std::size_t degenerate_directions = 0;  ///< directions not updated at the last iteration
+  bool has_sweep_velocity = false;        ///< the current sweep's velocity correction was estimated
+  Eigen::Vector3d angular_correction_rad_per_s = Eigen::Vector3d::Zero();  ///< current frame
+  Eigen::Vector3d linear_correction_m_per_s = Eigen::Vector3d::Zero();
 };
 
 class PointToPlaneSolver {
@@ -83,18 +93,23 @@ class PointToPlaneSolver {
   explicit PointToPlaneSolver(const SolverOptions& options) : options_(options) {}
 
   /// Refines `seed`. Never throws on degenerate input: dense_ok = false and T = seed instead.
-  /// `prev_sweep`: how `prev` was motion-deskewed (null or inactive: it was not).
+  /// `prev_sweep`: how `prev` was motion-deskewed (null or inactive: it was not). `cur_sweep`
+  /// (active): also estimate the current sweep's velocity correction (its state is updated).
   DenseResult solve(const OrganizedCloud& prev, const OrganizedCloud& cur, const FeatureTerms& features,
-                    const geometry::RigidMotion& seed, const SweepUndo* prev_sweep = nullptr);
+                    const geometry::RigidMotion& seed, const SweepUndo* prev_sweep = nullptr,
+                    CurrentSweep* cur_sweep = nullptr);
 
   const SolverOptions& options() const { return options_; }
 
  private:
-  using Matrix6d = Eigen::Matrix<double, 6, 6>;
-  using Vector6d = Eigen::Matrix<double, 6, 1>;
+  /// State xi = (omega rad, upsilon m, d_omega rad/s, d_v m/s): the left increment of the pose,
+  /// then the sweep velocity correction (continuous time only; else the first 6 are used).
+  static constexpr int kDim = 12;
+  using MatrixNd = Eigen::Matrix<double, kDim, kDim>;
+  using VectorNd = Eigen::Matrix<double, kDim, 1>;
   struct NormalEquations {
-    Matrix6d H = Matrix6d::Zero();  ///< sum w J^T J
-    Vector6d g = Vector6d::Zero();  ///< sum w J^T r
+    MatrixNd H = MatrixNd::Zero();  ///< sum w J^T J (upper triangle)
+    VectorNd g = VectorNd::Zero();  ///< sum w J^T r
     double weight_sum = 0.0;
     std::size_t dense = 0;          ///< dense residuals used
     std::size_t inliers = 0;        ///< ... within 3 end scales
@@ -102,16 +117,19 @@ class PointToPlaneSolver {
     std::size_t features = 0;
   };
   struct Step {
-    Vector6d xi = Vector6d::Zero();  ///< (omega rad, upsilon m)
-    double condition = 0.0;
+    VectorNd xi = VectorNd::Zero();
+    double condition = 0.0;  ///< of the pose block
     std::size_t degenerate = 0;
     bool finite = false;
   };
-
-  /// A dense residual's data: the sample (current frame), its associated previous point and normal.
+  /// A dense residual's data: the sample, its associated previous point and normal.
   struct Association {
-    Eigen::Vector3d p_cur_m, q_prev_m, n_prev;
+    uint32_t sample = 0;
+    Eigen::Vector3d q_prev_m, n_prev;
   };
+
+  /// The sample's point in the current frame, redone for the current sweep correction.
+  Eigen::Vector3d sample_point(std::size_t k) const;
   /// Associates every `stride`-th sample under T into associations_.
   void associate(const geometry::RigidMotion& T, int stride);
   /// Bilinear xyz of the previous scan at continuous pixel (row_f, col_f), if the four pixels
@@ -120,13 +138,16 @@ class PointToPlaneSolver {
   void accumulate_dense(const geometry::RigidMotion& T, double scale_m, NormalEquations& ne) const;
   void accumulate_features(const FeatureTerms& features, const geometry::RigidMotion& T, NormalEquations& ne) const;
   Step solve_step(const NormalEquations& ne) const;
+  bool continuous_time() const { return cur_sweep_ && cur_sweep_->active(); }
 
   SolverOptions options_;
   BeamModel beams_;
   PlaneNormals normals_;
   OrganizedCloud prev_;
   const SweepUndo* prev_sweep_ = nullptr;  ///< set for the duration of solve()
-  std::vector<Eigen::Vector3d> samples_m_;
+  CurrentSweep* cur_sweep_ = nullptr;      ///< set for the duration of solve()
+  std::vector<DenseSample> samples_;
+  std::vector<uint32_t> sample_column_;    ///< staggered column of each sample (continuous time)
   std::vector<Association> associations_;
   double lever_arm_m_ = 1.0;  ///< RMS range of the samples: converts rotation to metres
 };
