@@ -12,6 +12,7 @@
 // holds a pixel's score only if it is a corner or was looked up before (else 0), so on ties its
 // result depends on the order corners are refined in. That cache is replayed exactly (same
 // lookups, same order, same thresholds), so ties are decided as cv::BRISK decides them.
+// brisk_detection_test checks the identity against the OpenCV it is built with (4.6 here).
 //
 // The one difference: angles are left at -1. cv::BRISK::detect computes orientations and
 // cv::BRISK::compute computes them again from scratch, so frontends that describe with
