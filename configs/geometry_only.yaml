@@ -28,7 +28,8 @@ nodes:
   pose:
     kind: solver
     plugin: p2plane
-    params: {seed: hint, feature_weight: 0}
+    params: {seed: hint, feature_weight: 0, max_iterations: 15}
     inputs: {inliers: inliers}
 runner:
+  deskew: true
   min_inliers: 10

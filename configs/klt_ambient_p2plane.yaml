@@ -5,7 +5,9 @@
 # align the two organized range images (projective association, image-neighbourhood normals,
 # Geman-McClure kernel) with the feature inliers kept in the cost so that directions the
 # geometry cannot pin down (a corridor's axis) stay held by the features. When the dense part
-# cannot work the feature solution is returned unchanged.
+# cannot work the feature solution is returned unchanged. With runner.deskew the solver undoes the
+# host's deskew of the reference to find the pixel each point was measured in, and estimates the
+# current sweep's velocity with the pose (continuous time).
 #
 # What to change: nodes.pose.params (row_stride / col_stride trade time for precision,
 # feature_weight the balance features vs geometry); `lvo plugins describe p2plane` lists every
@@ -30,4 +32,5 @@ nodes:
     plugin: p2plane
     inputs: {inliers: inliers}
 runner:
+  deskew: true       # undistort each scan for the motion during its sweep; p2plane refines that motion
   min_inliers: 10

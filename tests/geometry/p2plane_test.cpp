@@ -23,6 +23,7 @@
 #include "lvo/ouster/scan_builder.hpp"
 #include "lvo/ouster/xyz_lut.hpp"
 #include "lvo/p2plane/point_to_plane_solver.hpp"
+#include "lvo/pipeline/deskew.hpp"
 #include "lvo/pipeline/pipeline.hpp"
 #include "lvo/sdk/eigen.hpp"
 #include "lvo/sim/scene_builders.hpp"
@@ -380,6 +381,168 @@ TEST(P2PlanePlugin, DegenerateScansFallBackToTheFeatureSolutionAndNoSeedIsInsuff
   SolveCall hint_only(none, &room_view, &room_view, &truth);
   ASSERT_NO_THROW(from_hint->solve(hint_only.input, out));
   EXPECT_GT(out.num_used, 1000u);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------
+// Motion deskew: the host undistorts both scans; the solver must find each point's MEASURED pixel.
+
+namespace {
+
+void as_array(const lvo::SweepVelocity& velocity, double v[6]) {
+  for (int k = 0; k < 3; ++k) v[k] = velocity.angular_rad_per_s[k], v[3 + k] = velocity.linear_m_per_s[k];
+}
+
+/// Two consecutive scans of a sensor walking at 1.3 m/s and turning at 30 deg/s through the
+/// urban scene, fired column by column (motion distortion), deskewed by the host's deskew with
+/// the exact sweep velocity.
+struct SweepPair {
+  std::unique_ptr<lvo::sim::Scene> scene = lvo::sim::build_scene(lvo::sim::SceneKind::Urban, 1);
+  Eigen::Isometry3d T_world_0;
+  lvo::SweepVelocity velocity;
+  lvo::LidarScan prev, cur, cur_raw;  ///< cur_raw: as measured (distorted)
+  RigidMotion truth;
+
+  SweepPair() {
+    const Eigen::Isometry3d walk = lvo::sim::make_trajectory(lvo::sim::TrajectoryKind::Walk, *scene, 10.0, 1).T_world_sensor(2.0);
+    const double yaw = std::atan2(walk.linear()(1, 0), walk.linear()(0, 0));
+    T_world_0 = isometry(Eigen::Vector3d(0, 0, yaw), walk.translation());  // yaw only: the body rate is exactly (0, 0, rate)
+    const Eigen::Vector3d v_world = T_world_0.rotation() * Eigen::Vector3d(1.3, 0.1, 0.0);
+    const double yaw_rate = 30.0 * kDeg;
+    const lvo::sim::Trajectory traj = lvo::sim::constant_velocity_trajectory(T_world_0, v_world, yaw_rate);
+    static const auto sensor = std::make_shared<const lvo::SensorInfo>(lvo::sim::nominal_os1_128());
+    lvo::sim::SensorModelOptions o;
+    o.ambient_rays = 1;
+    const lvo::sim::SensorModel model(sensor, *scene, traj, o, 21);
+    const lvo::ouster::XyzLut lut = lvo::ouster::make_xyz_lut(*sensor);
+    velocity.linear_m_per_s = Eigen::Vector3d(1.3, 0.1, 0.0);
+    velocity.angular_rad_per_s = Eigen::Vector3d(0, 0, yaw_rate);
+    lvo::deskew_scan(lvo::ouster::make_lidar_scan(model.simulate_frame(0), sensor, lut, 0), velocity, prev);
+    cur_raw = lvo::ouster::make_lidar_scan(model.simulate_frame(1), sensor, lut, 1);
+    lvo::deskew_scan(cur_raw, velocity, cur);
+    const double dt_s = 1.0 / sensor->frame_rate_hz;
+    truth = motion_of(traj.T_world_sensor(0.0).inverse() * traj.T_world_sensor(dt_s));
+  }
+
+  lvo::p2plane::SweepUndo undo_of(const lvo::LidarScan& scan) const {
+    double v[6];
+    as_array(velocity, v);
+    lvo::p2plane::SweepUndo undo;
+    undo.set(v, scan.column_timestamp_ns.data(), scan.sensor->pixel_shift_by_row.data(), scan.height, scan.width);
+    return undo;
+  }
+};
+
+/// Fraction of valid pixels (range >= 1 m) whose deskewed point the model maps back to the pixel.
+double own_pixel_fraction(const lvo::LidarScan& scan, const lvo::p2plane::SweepUndo* undo) {
+  lvo::p2plane::BeamModel model;
+  if (!model.fit(cloud_of(scan), 8, undo)) return 0.0;
+  std::size_t valid = 0, exact = 0;
+  for (int row = 0; row < scan.height; ++row) {
+    for (int col = 0; col < scan.width; ++col) {
+      const std::size_t i = static_cast<std::size_t>(row) * scan.width + col;
+      if (!scan.valid[i] || scan.range_m[i] < 1.0f) continue;
+      ++valid;
+      Eigen::Vector3f p(scan.xyz_m[3 * i], scan.xyz_m[3 * i + 1], scan.xyz_m[3 * i + 2]);
+      if (undo) p = undo->fired(p, row, col);
+      int r = -1, c = -1;
+      exact += model.project(p.cast<double>(), r, c) && r == row && c == col;
+    }
+  }
+  return static_cast<double>(exact) / static_cast<double>(valid);
+}
+
+TEST(P2PlaneSweep, UndoingTheHostsDeskewMapsEveryPointBackToTheDeskewedPixel) {
+  const SweepPair pair;
+  const lvo::p2plane::SweepUndo undo = pair.undo_of(pair.prev);
+  ASSERT_TRUE(undo.active());
+  const double with_undo = own_pixel_fraction(pair.prev, &undo), without = own_pixel_fraction(pair.prev, nullptr);
+  std::printf("deskewed scan: %.4f of the points on their own pixel with the deskew undone, %.4f without\n", with_undo,
+              without);
+  EXPECT_GT(with_undo, 0.99);
+  EXPECT_LT(without, 0.9) << "deskewing moves points off their pixel's ray by several columns";
+}
+
+TEST(P2PlaneSweep, RecoversTheMotionBetweenDeskewedScans) {
+  const SweepPair pair;
+  const lvo::p2plane::SweepUndo undo = pair.undo_of(pair.prev);
+  const RigidMotion seed = perturbed(pair.truth);
+  const FeatureSet features = features_of(pair.cur, pair.truth, 300, 0.03, 22);
+  PointToPlaneSolver solver{SolverOptions{}};
+  const DenseResult r = solver.solve(cloud_of(pair.prev), cloud_of(pair.cur), features.terms(), seed, &undo);
+  std::printf("deskewed urban walk: %.3f mm, %.4f deg, %zu associations, rmse %.2f mm\n",
+              1e3 * translation_error_m(r.T_prev_cur, pair.truth), rotation_error_deg(r.T_prev_cur, pair.truth),
+              r.associations, 1e3 * r.rmse_m);
+  ASSERT_TRUE(r.dense_ok) << r.failure;
+  EXPECT_LT(translation_error_m(r.T_prev_cur, pair.truth), 0.003);
+  EXPECT_LT(rotation_error_deg(r.T_prev_cur, pair.truth), 0.03);
+}
+
+}  // namespace
+
+namespace {
+
+// The host deskews the current scan with a guess (the last sweep's velocity); a hand-held sensor
+// pitches within the sweep, so the guess misses ~20 deg/s. Continuous time estimates the miss
+// with the pose; a rigid fit of the bent scan cannot.
+TEST(P2PlaneSweep, EstimatesWhatTheHostsSweepVelocityGuessMissed) {
+  const SweepPair pair;
+  lvo::SweepVelocity guess = pair.velocity;
+  const Eigen::Vector3d missed_angular(0.05, 0.35, -0.1), missed_linear(0.0, 0.0, 0.05);
+  guess.angular_rad_per_s -= missed_angular;
+  guess.linear_m_per_s -= missed_linear;
+  lvo::LidarScan cur_guess;
+  lvo::deskew_scan(pair.cur_raw, guess, cur_guess);
+  double applied[6];
+  as_array(guess, applied);
+  lvo::p2plane::CurrentSweep sweep;
+  sweep.set(applied, cur_guess.column_timestamp_ns.data(), cur_guess.sensor->pixel_shift_by_row.data(), cur_guess.height,
+            cur_guess.width);
+  ASSERT_TRUE(sweep.active());
+
+  // Features as the lift gives them: the guess-deskewed current point, its firing time, and the
+  // true point in the previous frame.
+  FeatureSet f;
+  std::vector<double> times_s;
+  std::mt19937_64 rng(31);
+  std::uniform_int_distribution<std::size_t> pixel(0, cur_guess.valid.size() - 1);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  while (f.p_cur_m.size() < 300) {
+    const std::size_t i = pixel(rng);
+    if (!cur_guess.valid[i] || cur_guess.range_m[i] < 1.0f) continue;
+    const int row = static_cast<int>(i / cur_guess.width), col = static_cast<int>(i % cur_guess.width);
+    f.p_cur_m.emplace_back(cur_guess.xyz_m[3 * i], cur_guess.xyz_m[3 * i + 1], cur_guess.xyz_m[3 * i + 2]);
+    const Eigen::Vector3d p_true(pair.cur.xyz_m[3 * i], pair.cur.xyz_m[3 * i + 1], pair.cur.xyz_m[3 * i + 2]);
+    f.p_prev_m.push_back(pair.truth.apply(p_true) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+    f.weight.push_back(1.0);
+    f.indices.push_back(static_cast<uint32_t>(f.indices.size()));
+    times_s.push_back(sweep.tau_s(sweep.column(row, col)));
+  }
+  lvo::p2plane::FeatureTerms terms = f.terms();
+  terms.time_cur_s = times_s;
+  const lvo::p2plane::SweepUndo undo = pair.undo_of(pair.prev);
+  const RigidMotion seed = perturbed(pair.truth);
+
+  PointToPlaneSolver rigid{SolverOptions{}};
+  const DenseResult r0 = rigid.solve(cloud_of(pair.prev), cloud_of(cur_guess), terms, seed, &undo, nullptr);
+  PointToPlaneSolver continuous{SolverOptions{}};
+  const DenseResult r = continuous.solve(cloud_of(pair.prev), cloud_of(cur_guess), terms, seed, &undo, &sweep);
+  std::printf("bent current scan: rigid %.2f mm %.4f deg; continuous time %.2f mm %.4f deg, missed (%.3f %.3f %.3f) rad/s "
+              "estimated (%.3f %.3f %.3f), linear (%.3f %.3f %.3f) m/s\n",
+              1e3 * translation_error_m(r0.T_prev_cur, pair.truth), rotation_error_deg(r0.T_prev_cur, pair.truth),
+              1e3 * translation_error_m(r.T_prev_cur, pair.truth), rotation_error_deg(r.T_prev_cur, pair.truth),
+              missed_angular.x(), missed_angular.y(), missed_angular.z(), r.angular_correction_rad_per_s.x(),
+              r.angular_correction_rad_per_s.y(), r.angular_correction_rad_per_s.z(), r.linear_correction_m_per_s.x(),
+              r.linear_correction_m_per_s.y(), r.linear_correction_m_per_s.z());
+  ASSERT_TRUE(r.dense_ok) << r.failure;
+  ASSERT_TRUE(r.has_sweep_velocity);
+  // A 20 deg/s miss: within the budget for translation, close to it for rotation.
+  EXPECT_LT(translation_error_m(r.T_prev_cur, pair.truth), 0.004);
+  EXPECT_LT(rotation_error_deg(r.T_prev_cur, pair.truth), 0.05);
+  EXPECT_LT((r.angular_correction_rad_per_s - missed_angular).norm(), 0.05);
+  EXPECT_GT(rotation_error_deg(r0.T_prev_cur, pair.truth), 2.0 * rotation_error_deg(r.T_prev_cur, pair.truth))
+      << "the rigid fit of the bent scan is worse";
 }
 
 }  // namespace

@@ -42,11 +42,11 @@ struct SolverOptions {
   /// point on the same plane within the window still gives the right point-to-plane residual.
   int window_rows = 0;
   int window_cols = 1;
-  double max_distance_m = 0.5;  ///< associations further apart (3D) are dropped
+  double max_distance_m = 1.5;  ///< associations further apart (3D) are dropped
   DenseKernel kernel = DenseKernel::geman_mcclure;
-  double kernel_scale_start_m = 0.1;  ///< scale of the first iteration; halves every iteration
+  double kernel_scale_start_m = 0.4;  ///< scale of the first iteration; halves every iteration
   double kernel_scale_end_m = 0.02;   ///< down to this (about the range noise)
-  int max_iterations = 8;
+  int max_iterations = 10;
   double convergence_translation_m = 1e-4;  ///< stop once a step is smaller than both (at the end scale)
   double convergence_rotation_rad = 1e-5;
   std::size_t min_associations = 300;  ///< fewer dense residuals: the dense part fails
