@@ -93,7 +93,26 @@ void BM_P2PlaneSolve(benchmark::State& state) {
   state.counters["err_mm"] = 1e3 * (r.T_prev_cur.t_prev_cur - s.truth.t_prev_cur).norm();
 }
 // Args: col_stride, window_rows, window_cols.
-BENCHMARK(BM_P2PlaneSolve)->Args({4, 1, 1})->Args({4, 0, 1})->Args({4, 0, 0})->Args({8, 1, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_P2PlaneSolve)->Args({4, 0, 1})->Args({8, 0, 1})->Args({4, 1, 2})->Unit(benchmark::kMillisecond);
+
+// The same with continuous time (zero applied sweep velocity: the solver still estimates it).
+void BM_P2PlaneSolveContinuousTime(benchmark::State& state) {
+  const UrbanStep& s = urban_step();
+  lvo::p2plane::PointToPlaneSolver solver{lvo::p2plane::SolverOptions{}};
+  const double applied[6] = {0, 0, 0, 0, 0, 0};
+  lvo::p2plane::CurrentSweep sweep;
+  sweep.set(applied, s.cur.column_timestamp_ns.data(), s.cur.sensor->pixel_shift_by_row.data(), s.cur.height, s.cur.width);
+  std::vector<double> times_s(s.p_cur_m.size(), 0.05);
+  lvo::p2plane::FeatureTerms features{{s.p_prev_m, s.p_cur_m, s.weight}, s.indices, times_s};
+  lvo::p2plane::DenseResult r;
+  for (auto _ : state) {
+    r = solver.solve(cloud_of(s.prev), cloud_of(s.cur), features, s.seed, nullptr, &sweep);
+    benchmark::DoNotOptimize(r.T_prev_cur.t_prev_cur.data());
+  }
+  state.counters["iterations"] = r.iterations;
+  state.counters["err_mm"] = 1e3 * (r.T_prev_cur.t_prev_cur - s.truth.t_prev_cur).norm();
+}
+BENCHMARK(BM_P2PlaneSolveContinuousTime)->Unit(benchmark::kMillisecond);
 
 void BM_P2PlaneBeamModelFit(benchmark::State& state) {
   const UrbanStep& s = urban_step();

@@ -63,7 +63,7 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
                           "(a feature seed is sometimes a degree off: 17 cm at 10 m)."),
         ParamSpec::Double("kernel_scale_end_m", 0.02, 1e-4, 10.0, "m",
                           "Final kernel scale; about the range noise (also the inlier gate of rmse_m / 3)."),
-        ParamSpec::Int("max_iterations", 10, 1, 100, "", "Gauss-Newton iterations at most (association redone each)."),
+        ParamSpec::Int("max_iterations", 8, 1, 100, "", "Gauss-Newton iterations at most (associations redone while the steps are large)."),
         ParamSpec::Double("convergence_translation_m", 1e-4, 0.0, 1.0, "m",
                           "Stop once a step translates less than this and rotates less than convergence_rotation_deg."),
         ParamSpec::Double("convergence_rotation_deg", 5e-4, 0.0, 10.0, "deg", "See convergence_translation_m."),

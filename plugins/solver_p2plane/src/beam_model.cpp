@@ -193,7 +193,9 @@ bool BeamModel::project(const Eigen::Vector3d& p, int& row, int& col, double& ro
   }
   // Round to the nearest column; adding W keeps the argument of the truncation positive.
   const double c = nominal_column(fast_atan2(p.y(), p.x()), width_) - column_offset_[static_cast<std::size_t>(row)];
-  const double c_wrapped = std::fmod(c + 2.0 * width_, static_cast<double>(width_));
+  double c_wrapped = c;  // in (-W, 2W) for any offset within half a turn
+  if (c_wrapped < 0) c_wrapped += width_;
+  else if (c_wrapped >= width_) c_wrapped -= width_;
   int ci = static_cast<int>(c_wrapped + 0.5);
   if (ci >= width_) ci -= width_;
   col = ci;

@@ -1,5 +1,9 @@
 #include "lvo/p2plane/current_sweep.hpp"
 
+#include <algorithm>
+
+#include <cmath>
+
 #include <Eigen/Geometry>
 
 namespace lvo::p2plane {
@@ -28,22 +32,39 @@ void CurrentSweep::set(const double applied[6], const int64_t* column_timestamp_
   for (int m = 0; m < width; ++m)
     tau_s_[static_cast<std::size_t>(m)] = static_cast<double>(column_timestamp_ns[m] - column_timestamp_ns[0]) * 1e-9;
   active_ = true;
+  rotations_about(w_, R_applied_);
   set_correction(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
 }
 
-void CurrentSweep::transform_at(double tau_s, Eigen::Matrix3d& A, Eigen::Vector3d& b) const {
-  const Eigen::Matrix3d R_new = exp_so3((w_ + dw_) * tau_s);
-  A = R_new * exp_so3(w_ * tau_s).transpose();
-  b = (v_ + dv_) * tau_s - A * (v_ * tau_s);
+void CurrentSweep::rotations_about(const Eigen::Vector3d& angular_rad_per_s, std::vector<Eigen::Matrix3d>& R) const {
+  // Exp(angular tau_m) for every column. All share one axis, so the product of the increments
+  // between consecutive columns is exact; the increment is recomputed only when the column
+  // spacing changes (it is uniform up to the nanosecond rounding of the timestamps).
+  R.resize(tau_s_.size());
+  if (tau_s_.empty()) return;
+  R[0] = exp_so3(angular_rad_per_s * tau_s_[0]);
+  double last_step_s = -1.0;
+  Eigen::Matrix3d increment = Eigen::Matrix3d::Identity();
+  for (std::size_t m = 1; m < tau_s_.size(); ++m) {
+    const double step_s = tau_s_[m] - tau_s_[m - 1];
+    if (std::abs(step_s - last_step_s) > 1e-9) {
+      increment = exp_so3(angular_rad_per_s * step_s);
+      last_step_s = step_s;
+    }
+    R[m] = increment * R[m - 1];
+  }
 }
 
 void CurrentSweep::set_correction(const Eigen::Vector3d& dw_rad_per_s, const Eigen::Vector3d& dv_m_per_s) {
   dw_ = dw_rad_per_s;
   dv_ = dv_m_per_s;
   if (!active_) return;
-  A_.resize(tau_s_.size());
+  rotations_about(w_ + dw_, A_);
   b_.resize(tau_s_.size());
-  for (std::size_t m = 0; m < tau_s_.size(); ++m) transform_at(tau_s_[m], A_[m], b_[m]);
+  for (std::size_t m = 0; m < tau_s_.size(); ++m) {
+    A_[m] = A_[m] * R_applied_[m].transpose();  // Exp((w + dw) tau) Exp(w tau)^-1
+    b_[m] = (v_ + dv_) * tau_s_[m] - A_[m] * (v_ * tau_s_[m]);
+  }
 }
 
 std::size_t CurrentSweep::column(int row, int col) const {
@@ -54,10 +75,12 @@ std::size_t CurrentSweep::column(int row, int col) const {
 
 Eigen::Vector3d CurrentSweep::redo_at(const Eigen::Vector3d& p, double tau_s) const {
   if (!active_) return p;
-  Eigen::Matrix3d A;
-  Eigen::Vector3d b;
-  transform_at(tau_s, A, b);
-  return A * p + b;
+  // The transform of the column fired nearest in time (columns are 0.1 ms apart): cheaper than
+  // two exponentials per feature and iteration, and within a column's motion of exact.
+  const auto it = std::lower_bound(tau_s_.begin(), tau_s_.end(), tau_s);
+  std::size_t m = static_cast<std::size_t>(it - tau_s_.begin());
+  if (m == tau_s_.size() || (m > 0 && tau_s - tau_s_[m - 1] < tau_s_[m] - tau_s)) m = m == 0 ? 0 : m - 1;
+  return A_[m] * p + b_[m];
 }
 
 }  // namespace lvo::p2plane

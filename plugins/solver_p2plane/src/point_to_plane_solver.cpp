@@ -1,6 +1,7 @@
 #include "lvo/p2plane/point_to_plane_solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -17,6 +18,10 @@ using geometry::RigidMotion;
 
 /// A tenth of a pixel's footprint at 10 m (6 mrad pixels): smaller steps keep the associations.
 constexpr double kReassociateStepM = 0.006;
+/// Full association passes at most (after the coarse ones): later steps are sub-centimetre
+/// refinements on the same surfaces, and each pass is most of an iteration's cost.
+constexpr int kMaxAssociationPasses = 4;
+constexpr double kMeanFiringTimeS = 0.05;  ///< half a 10 Hz sweep
 
 /// IRLS weight rho'(r)/r of the dense kernel, 1 at r = 0. Geman-McClure
 /// rho = (r^2/2) / (1 + r^2/s^2) gives w = 1 / (1 + r^2/s^2)^2: residuals beyond a few scales
@@ -69,14 +74,11 @@ void PointToPlaneSolver::associate(const RigidMotion& T, int stride) {
     double row_f = 0, col_f = 0;
     if (!beams_.project(s.cast<double>(), row, col, row_f, col_f)) continue;
     // A deskewed reference: the pixel is where s would have been measured, i.e. s moved back
-    // by the deskew of the column it projects to; two fixed-point steps (the firing time
-    // changes slowly with the column).
-    if (prev_sweep_ && prev_sweep_->active()) {
-      bool in_view = true;
-      for (int k = 0; k < 2 && in_view; ++k)
-        in_view = beams_.project(prev_sweep_->fired(s, row, col).cast<double>(), row, col, row_f, col_f);
-      if (!in_view) continue;
-    }
+    // by the deskew of the column it projects to. One fixed-point step: the first guess is a few
+    // columns off, and the firing time changes by 0.1 ms per column.
+    if (prev_sweep_ && prev_sweep_->active() &&
+        !beams_.project(prev_sweep_->fired(s, row, col).cast<double>(), row, col, row_f, col_f))
+      continue;
     // The previous point within the window closest to the RAY through s (projective
     // association; no k-d tree). Not the 3D-nearest: range noise is along the beams, and picking
     // the candidate whose noise brings it nearest to s would pull every residual towards zero at
@@ -132,31 +134,40 @@ bool PointToPlaneSolver::interpolate_at(double row_f, double col_f, Eigen::Vecto
 void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, NormalEquations& ne) const {
   const double inlier_gate_m = 3.0 * options_.kernel_scale_end_m;
   const bool ct = continuous_time();
-  const int dim = ct ? kDim : 6;
-  VectorNd J = VectorNd::Zero();
+  // Continuous time: the sweep block of a residual's Jacobian is tau * C u, with u = (s x n, n)
+  // the pose block and C = [R^T, -R^T [t]x; 0, R^T] (exact but for the sweep's own linear
+  // displacement, a centimetre against metres of lever arm). So H only needs the moments
+  // sum w tau^k u u^T (k = 0, 1, 2), accumulated per firing-time bin (21 products a residual
+  // instead of 78); the gradient uses the exact Jacobian, so the fixed point is exact.
+  constexpr int kBins = 32;
+  const double duration_s = ct ? std::max(cur_sweep_->duration_s(), 1e-6) : 1.0;
+  std::array<Eigen::Matrix<double, 6, 6>, kBins> H_bin;
+  for (auto& Hb : H_bin) Hb.setZero();
+  Vector6d u;
   for (const Association& a : associations_) {
     const Eigen::Vector3d p = sample_point(a.sample);
     const Eigen::Vector3d s = T.apply(p);
     const double r = a.n_prev.dot(s - a.q_prev_m);  // point-to-plane residual, metres
     const double w = dense_weight(options_.kernel, r, scale_m);
-    // d r / d xi for T <- Exp(xi) T: (s x n, n); for the sweep correction, with a = R^T n and
-    // q the rotated raw point: tau (q x a), tau a.
-    J.head<3>() = s.cross(a.n_prev);
-    J.segment<3>(3) = a.n_prev;
+    // d r / d xi for T <- Exp(xi) T: u = (s x n, n).
+    u.head<3>() = s.cross(a.n_prev);
+    u.tail<3>() = a.n_prev;
+    int bin = 0;
     if (ct) {
-      const std::size_t m = sample_column_[a.sample];
-      const double tau = cur_sweep_->tau_s(m);
+      const double tau = cur_sweep_->tau_s(sample_column_[a.sample]);
+      bin = std::clamp(static_cast<int>(tau / duration_s * kBins), 0, kBins - 1);
+      // Exact sweep block: tau (q x R^T n, R^T n), q the rotated raw point.
       const Eigen::Vector3d n_cur = T.R_prev_cur.transpose() * a.n_prev;
       const Eigen::Vector3d q = p - cur_sweep_->linear_part(tau);
-      J.segment<3>(6) = tau * q.cross(n_cur);
-      J.segment<3>(9) = tau * n_cur;
+      ne.g.segment<3>(6).noalias() += (w * r * tau) * q.cross(n_cur);
+      ne.g.segment<3>(9).noalias() += (w * r * tau) * n_cur;
     }
-    // H += w J J^T on the upper triangle only (mirrored in solve_step).
-    for (int i = 0; i < dim; ++i) {
-      const double wi = w * J[i];
-      for (int j = i; j < dim; ++j) ne.H(i, j) += wi * J[j];
+    Eigen::Matrix<double, 6, 6>& Hb = H_bin[static_cast<std::size_t>(bin)];
+    for (int i = 0; i < 6; ++i) {  // upper triangle only
+      const double wi = w * u[i];
+      for (int j = i; j < 6; ++j) Hb(i, j) += wi * u[j];
     }
-    ne.g.head(dim).noalias() += (w * r) * J.head(dim);
+    ne.g.head<6>().noalias() += (w * r) * u;
     ne.weight_sum += w;
     ++ne.dense;
     if (std::abs(r) <= inlier_gate_m) {
@@ -164,6 +175,26 @@ void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, 
       ne.inlier_sq_sum_m2 += r * r;
     }
   }
+  Matrix6d H0 = Matrix6d::Zero(), H1 = Matrix6d::Zero(), H2 = Matrix6d::Zero();
+  for (int b = 0; b < kBins; ++b) {
+    const Matrix6d Hb = H_bin[static_cast<std::size_t>(b)].selfadjointView<Eigen::Upper>();
+    const double tau_b = (b + 0.5) * duration_s / kBins;
+    H0 += Hb;
+    H1 += tau_b * Hb;
+    H2 += (tau_b * tau_b) * Hb;
+  }
+  // ne.H is read through its upper triangle; write the full blocks (symmetric).
+  ne.H.topLeftCorner<6, 6>() += H0;
+  if (!ct) return;
+  Matrix6d C = Matrix6d::Zero();
+  const Eigen::Matrix3d Rt = T.R_prev_cur.transpose();
+  C.topLeftCorner<3, 3>() = Rt;
+  C.topRightCorner<3, 3>() = -Rt * skew(T.t_prev_cur);
+  C.bottomRightCorner<3, 3>() = Rt;
+  const Matrix6d H_uv = H1 * C.transpose();
+  ne.H.block<6, 6>(0, 6) += H_uv;
+  ne.H.block<6, 6>(6, 0) += H_uv.transpose();
+  ne.H.block<6, 6>(6, 6) += C * H2 * C.transpose();
 }
 
 void PointToPlaneSolver::accumulate_features(const FeatureTerms& features, const RigidMotion& T,
@@ -259,7 +290,7 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
     result.failure = "no organized scans";
     return result;
   }
-  if (!beams_.fit(prev, 8, prev_sweep)) {
+  if (!beams_.fit(prev, 16, prev_sweep)) {
     result.failure = "too few returns to model the previous scan's beams";
     return result;
   }
@@ -282,7 +313,7 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
   double scale_m = std::max(options_.kernel_scale_start_m, options_.kernel_scale_end_m);
   NormalEquations ne;
   Step step;
-  int associated_stride = 0;
+  int associated_stride = 0, association_passes = 0;
   bool reassociate = true;
   for (int it = 0; it < options_.max_iterations; ++it) {
     // While the kernel is still wide the iterations only bring the estimate near: a quarter of
@@ -312,10 +343,11 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
       cur_sweep_->set_correction(cur_sweep_->angular_correction() + step.xi.segment<3>(6),
                                  cur_sweep_->linear_correction() + step.xi.segment<3>(9));
     result.iterations = it + 1;
-    // A velocity correction moves the points by up to a sweep's worth of it.
-    const double step_rotation_rad = step.xi.head<3>().norm() + 0.1 * step.xi.segment<3>(6).norm();
-    const double step_translation_m = step.xi.segment<3>(3).norm() + 0.1 * step.xi.segment<3>(9).norm();
-    reassociate = step_translation_m + lever_arm_m_ * step_rotation_rad > kReassociateStepM;
+    // A velocity correction moves a point by tau times it: half a sweep's worth on average.
+    const double step_rotation_rad = step.xi.head<3>().norm() + kMeanFiringTimeS * step.xi.segment<3>(6).norm();
+    const double step_translation_m = step.xi.segment<3>(3).norm() + kMeanFiringTimeS * step.xi.segment<3>(9).norm();
+    reassociate = step_translation_m + lever_arm_m_ * step_rotation_rad > kReassociateStepM &&
+                  ++association_passes < kMaxAssociationPasses;
     const bool at_end_scale = scale_m <= options_.kernel_scale_end_m;
     if (at_end_scale && stride == 1 && step_rotation_rad < options_.convergence_rotation_rad &&
         step_translation_m < options_.convergence_translation_m)

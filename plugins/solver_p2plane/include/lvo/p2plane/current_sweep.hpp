@@ -31,6 +31,8 @@ class CurrentSweep {
   /// Staggered column and firing time (s after the scan time) of destaggered pixel (row, col).
   std::size_t column(int row, int col) const;
   double tau_s(std::size_t column) const { return tau_s_[column]; }
+  /// Firing time of the last column.
+  double duration_s() const { return tau_s_.empty() ? 0.0 : tau_s_.back(); }
 
   /// p (deskewed with the applied velocity) redone with applied + correction.
   Eigen::Vector3d redo(const Eigen::Vector3d& p, std::size_t column) const { return A_[column] * p + b_[column]; }
@@ -40,7 +42,8 @@ class CurrentSweep {
   Eigen::Vector3d linear_part(double tau_s) const { return (v_ + dv_) * tau_s; }
 
  private:
-  void transform_at(double tau_s, Eigen::Matrix3d& A, Eigen::Vector3d& b) const;
+  /// Exp(angular * tau_m) for every staggered column m.
+  void rotations_about(const Eigen::Vector3d& angular_rad_per_s, std::vector<Eigen::Matrix3d>& R) const;
 
   bool active_ = false;
   int width_ = 0;
@@ -48,6 +51,7 @@ class CurrentSweep {
   Eigen::Vector3d dw_ = Eigen::Vector3d::Zero(), dv_ = Eigen::Vector3d::Zero();
   std::vector<int> shift_;
   std::vector<double> tau_s_;
+  std::vector<Eigen::Matrix3d> R_applied_;  ///< Exp(w tau_m)
   std::vector<Eigen::Matrix3d> A_;
   std::vector<Eigen::Vector3d> b_;
 };

@@ -46,7 +46,7 @@ struct SolverOptions {
   DenseKernel kernel = DenseKernel::geman_mcclure;
   double kernel_scale_start_m = 0.4;  ///< scale of the first iteration; halves every iteration
   double kernel_scale_end_m = 0.02;   ///< down to this (about the range noise)
-  int max_iterations = 10;
+  int max_iterations = 8;
   double convergence_translation_m = 1e-4;  ///< stop once a step is smaller than both (at the end scale)
   double convergence_rotation_rad = 1e-5;
   std::size_t min_associations = 300;  ///< fewer dense residuals: the dense part fails
@@ -107,6 +107,8 @@ class PointToPlaneSolver {
   static constexpr int kDim = 12;
   using MatrixNd = Eigen::Matrix<double, kDim, kDim>;
   using VectorNd = Eigen::Matrix<double, kDim, 1>;
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
   struct NormalEquations {
     MatrixNd H = MatrixNd::Zero();  ///< sum w J^T J (upper triangle)
     VectorNd g = VectorNd::Zero();  ///< sum w J^T r
