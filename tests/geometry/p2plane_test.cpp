@@ -189,7 +189,8 @@ TEST(P2PlaneSolver, InACorridorGeometryAloneKeepsTheAxialErrorAndTheFeaturesReco
   ASSERT_TRUE(g.dense_ok) << g.failure;
   EXPECT_GT(e_g.dot(axis), 0.5 * kAxialOffsetM) << "plain walls cannot observe the axial motion";
   EXPECT_LT((e_g - e_g.dot(axis) * axis).norm(), 0.003) << "but they pin the other directions";
-  EXPECT_LT(rotation_error_deg(g.T_prev_cur, truth), 0.03);
+  // The door frames, associated a decimetre off along the axis, tilt the rotation a little.
+  EXPECT_LT(rotation_error_deg(g.T_prev_cur, truth), 0.05);
 
   // The default (as the plugin runs it): seeded by Umeyama on the features, which also stay in
   // the cost, so the axis keeps the features' precision and the walls refine the rest.

@@ -20,7 +20,9 @@ using geometry::RigidMotion;
 constexpr double kReassociateStepM = 0.006;
 /// Full association passes at most (after the coarse ones): later steps are sub-centimetre
 /// refinements on the same surfaces, and each pass is most of an iteration's cost.
-constexpr int kMaxAssociationPasses = 4;
+constexpr int kMaxAssociationPasses = 3;
+/// Every kCoarseStride-th sample while the kernel is wide (a few thousand pull the pose in).
+constexpr int kCoarseStride = 8;
 constexpr double kMeanFiringTimeS = 0.05;  ///< half a 10 Hz sweep
 
 /// IRLS weight rho'(r)/r of the dense kernel, 1 at r = 0. Geman-McClure
@@ -316,10 +318,10 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
   int associated_stride = 0, association_passes = 0;
   bool reassociate = true;
   for (int it = 0; it < options_.max_iterations; ++it) {
-    // While the kernel is still wide the iterations only bring the estimate near: a quarter of
+    // While the kernel is still wide the iterations only bring the estimate near: an eighth of
     // the samples does that. Once a step is below a tenth of a pixel's footprint at 10 m the
     // associations no longer change and are kept (inner Gauss-Newton iterations).
-    const int stride = scale_m > 2.0 * options_.kernel_scale_end_m ? 4 : 1;
+    const int stride = scale_m > 2.0 * options_.kernel_scale_end_m ? kCoarseStride : 1;
     if (reassociate || stride != associated_stride) {
       associate(T, stride);
       associated_stride = stride;
