@@ -77,8 +77,10 @@ compare() {  # OUT_DIR SIM_DIR CONFIG...: lvo compare (ACC_REUSE=1: keep an exis
   shift 2
   if [ -n "${ACC_REUSE:-}" ] && [ -f "$out/comparison.csv" ]; then log "reusing $out"; return; fi
   log "lvo compare: $# configs on $sim -> $out"
-  rm -rf "$out"
-  "$lvo" compare -c "$@" -i "$sim/scan.pcap" --gt "$sim/gt.tum" -o "$out" -j "$jobs" --log-level error > /dev/null || true
+  rm -rf "$out" && mkdir -p "$out/configs"
+  local used=() c  # run copies, so that the tables describe exactly what ran
+  for c in "$@"; do cp "$c" "$out/configs/" && used+=("$out/configs/$(basename "$c")"); done
+  "$lvo" compare -c "${used[@]}" -i "$sim/scan.pcap" --gt "$sim/gt.tum" -o "$out" -j "$jobs" --log-level error > /dev/null || true
   [ -f "$out/comparison.csv" ] || { echo "lvo compare wrote no $out/comparison.csv" >&2; exit 1; }
 }
 
@@ -118,11 +120,11 @@ header="Measured $(date -u '+%Y-%m-%d %H:%M UTC') at commit $(git rev-parse --sh
 ${btype:-unknown} build; $machine; load average $load_start at the start, $(cut -d' ' -f1 /proc/loadavg) at the end; \
 \`lvo compare -j $jobs\` (ms/scan = pipeline time with $jobs runs sharing the cores); $(($(date +%s) - start_s)) s in all."
 
-python3 - "$header" "$(printf '%s\n' "${skipped[@]+"${skipped[@]}"}")" "$gen" "${sections[@]}" > "$out_md" <<'PY'
+python3 - "$header" "$(printf '%s\n' "${skipped[@]+"${skipped[@]}"}")" "${sections[@]}" > "$out_md" <<'PY'
 import csv, math, os, re, sys
 
-header, skipped, gen = sys.argv[1], [s for s in sys.argv[2].split("\n") if s], sys.argv[3]
-sections = [s.split("|") for s in sys.argv[4:]]
+header, skipped = sys.argv[1], [s for s in sys.argv[2].split("\n") if s]
+sections = [s.split("|") for s in sys.argv[3:]]
 
 # --- poses (TUM) and the per-step error of docs/METRICS.md section 5, in pure Python ---
 def qmat(x, y, z, w):
@@ -169,13 +171,12 @@ def num(r, k):
     except (KeyError, ValueError, TypeError): return None
 def fmt(v, d): return "n/a" if v is None or v != v else f"{v:.{d}f}"
 
-def features(label):  # what the config switches on, read from the YAML itself
-    path = os.path.join(gen, label + ".yaml")
-    if not os.path.exists(path): path = os.path.join("configs", label + ".yaml")
-    text = open(path).read()
+def features(label):  # what the config switches on, read from the copy that ran
+    text = open(os.path.join(cdir, "configs", label + ".yaml")).read()
     fr = re.findall(r"plugin:\s*(\w+)", text)
     solver = "p2plane" if "p2plane" in fr else "umeyama"
-    on = [k for k in ("deskew", "keyframes") if re.search(rf"^\s+{k}:\s*true", text, re.M)]
+    runner = text[text.find("\nrunner:"):] if "\nrunner:" in text else ""
+    on = [k for k in ("deskew", "keyframes") if re.search(rf"^\s+{k}:\s*true", runner, re.M)]
     p = re.search(r"pose:\s*\n(?:\s+.*\n)*?\s+params:\s*(\{[^}]*\})", text)
     extra = f" {p.group(1)}" if p and solver == "p2plane" else ""
     return ", ".join([solver + extra] + on)

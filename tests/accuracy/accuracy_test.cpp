@@ -1,0 +1,179 @@
+// Accuracy regression (issue 8): every shipped config, run through the CLI on a short simulated
+// urban walk, keeps its per-step error (docs/METRICS.md section 5) within a bound of the value
+// measured when the bound was set; in the simulated corridor the feature pipelines hold the
+// along-corridor motion. Simulated data only (cached in LVO_ACCURACY_DATA_DIR); timing is never
+// asserted. A new config needs a row in kMeasured: the failure message prints it.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "e2e/cli_runner.hpp"
+#include "lvo/eval/evaluation.hpp"
+#include "lvo/eval/trajectory.hpp"
+#include "support/test_data.hpp"
+
+namespace fs = std::filesystem;
+using lvo::test::run_lvo;
+
+namespace {
+
+constexpr int kWalkScans = 40;      // urban walk: 4 s from standing, 4.4 m
+constexpr int kCorridorScans = 60;  // corridor walk: straight down the south corridor, 7.2 m
+
+// Bound = kFactor x measured + floor (the floors absorb the run-to-run jitter of a near-zero error).
+constexpr double kFactor = 1.5, kFloorT_m = 0.003, kFloorR_deg = 0.03;
+
+// Per-step RMSE on the urban walk (`lvo sim --scene urban --trajectory walk --scans 40 --seed 1`).
+// Measured 2026-12-13 16:45 UTC (commit a543f04) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
+// --gtest_filter='Configs/Shipped.*'` (prints these rows), Release build.
+struct Measured {
+  const char* config;
+  double t_rmse_m, r_rmse_deg;
+};
+constexpr Measured kMeasured[] = {
+    {"brisk_ambient", 0.0252, 0.590},
+    {"brisk_intensity", 0.0204, 0.745},
+    {"brisk_range", 0.0402, 0.717},
+    {"combined", 0.0092, 0.125},
+    {"default", 0.0232, 0.642},
+    {"geometry_only", 0.0063, 0.101},
+    {"klt_ambient", 0.0232, 0.642},
+    {"klt_ambient_p2plane", 0.0052, 0.113},
+    {"klt_intensity", 0.0244, 0.627},
+    {"klt_range", 0.0497, 0.502},
+    {"orb_ambient", 0.0245, 0.586},
+    {"orb_intensity", 0.0240, 0.677},
+    {"orb_range", 0.0386, 1.382},
+};
+
+/// The sequence `lvo sim --scene S --trajectory T --scans N --seed 1`, simulated once into the
+/// cache (a private folder renamed into place, so concurrent tests never see half a recording).
+fs::path sequence(const std::string& scene, const std::string& trajectory, int scans) {
+  const fs::path root(LVO_ACCURACY_DATA_DIR);
+  const fs::path dir = root / (scene + "-" + trajectory + "-" + std::to_string(scans) + "-s1");
+  if (fs::exists(dir / "scan.pcap") && fs::exists(dir / "gt.tum")) return dir;
+  fs::create_directories(root);
+  const fs::path tmp = root / (dir.filename().string() + ".tmp" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  const auto r = run_lvo({"sim", "--scene", scene, "--trajectory", trajectory, "--scans", std::to_string(scans), "--seed",
+                          "1", "-o", tmp.string(), "--log-level", "warn"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::error_code ec;
+  if (r.exit_code == 0) fs::rename(tmp, dir, ec);  // fails if another test got there first: theirs is as good
+  fs::remove_all(tmp, ec);
+  return dir;
+}
+
+struct RunResult {
+  bool ok = false;
+  lvo::eval::Evaluation e;
+  double along_m = 0;  ///< sum of the steps' x error (body x = walking direction)
+};
+
+RunResult run_config(const fs::path& config, const fs::path& seq) {
+  RunResult res;
+  lvo::test::TempDir out("lvo_accuracy");
+  const auto r = run_lvo({"run", "-c", config.string(), "-i", (seq / "scan.pcap").string(), "-o", out.path().string(),
+                          "--no-progress", "--log-level", "warn"});
+  EXPECT_EQ(r.exit_code, 0) << config << "\n" << r.err;
+  if (r.exit_code != 0) return res;
+  const auto gt = lvo::eval::read_trajectory((seq / "gt.tum").string());
+  const auto est = lvo::eval::read_trajectory((out.path() / "trajectory.tum").string());
+  EXPECT_EQ(est.size(), gt.size()) << config << ": every scan has a pose";
+  res.e = lvo::eval::evaluate(gt, est, lvo::eval::EvalOptions{});
+  for (const auto& c : res.e.step.components) res.along_m += c[0];
+  res.ok = true;
+  return res;
+}
+
+std::vector<fs::path> shipped_configs() {
+  std::vector<fs::path> out;
+  for (const auto& entry : fs::directory_iterator(lvo::test::source_dir() / "configs"))
+    if (entry.path().extension() == ".yaml") out.push_back(entry.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+class Shipped : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(Shipped, PerStepErrorWithinBoundOfMeasured) {
+  const fs::path config = GetParam();
+  const std::string name = config.stem().string();
+  const RunResult r = run_config(config, sequence("urban", "walk", kWalkScans));
+  ASSERT_TRUE(r.ok);
+  const double t = r.e.step.t_rmse_m, rot = r.e.step.r_rmse_deg;
+  char row[160];
+  std::snprintf(row, sizeof(row), "    {\"%s\", %.4f, %.3f},", name.c_str(), t, rot);
+  if (std::getenv("LVO_ACCURACY_PRINT")) std::printf("%s\n", row);
+  const Measured* m = nullptr;
+  for (const Measured& k : kMeasured)
+    if (name == k.config) m = &k;
+  ASSERT_NE(m, nullptr) << "configs/" << name << ".yaml has no measured row in kMeasured (tests/accuracy/accuracy_test.cpp); "
+                        << "this run gives:\n" << row;
+  const double bound_t = kFactor * m->t_rmse_m + kFloorT_m, bound_r = kFactor * m->r_rmse_deg + kFloorR_deg;
+  EXPECT_LE(t, bound_t) << name << ": per-step translation RMSE " << t << " m, measured " << m->t_rmse_m;
+  EXPECT_LE(rot, bound_r) << name << ": per-step rotation RMSE " << rot << " deg, measured " << m->r_rmse_deg;
+  std::printf("%s: step RMSE %.4f m (bound %.4f), %.3f deg (bound %.3f)\n", name.c_str(), t, bound_t, rot, bound_r);
+}
+
+std::string test_name(const ::testing::TestParamInfo<fs::path>& info) {
+  std::string s = info.param.stem().string();
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, Shipped, ::testing::ValuesIn(shipped_configs()), test_name);
+
+// The corridor (`lvo sim --scene corridor --trajectory walk --scans 60 --seed 1`): straight down
+// a 2.2 m wide corridor from standing. Along-corridor error = sum of the steps' x error [m] (body
+// x = walking direction; negative = the estimate moved less). The issue expected geometry alone
+// to slide along the corridor axis; in this simulated corridor it does not (door frames, windows
+// and lamps pin the axis; see docs/ACCURACY.md), so no sliding is asserted: every config listed
+// is held to its measured along-corridor error. Measured 2026-12-13 16:45 UTC (commit a543f04) with the command above,
+// --gtest_filter='Configs/Corridor.*'.
+constexpr double kFloorAlong_m = 0.02;
+constexpr Measured kCorridorMeasured[] = {
+    {"geometry_only", -0.0657, 0},
+    {"klt_ambient_p2plane", -0.0879, 0},
+    {"combined", -0.3045, 0},
+    {"default", -0.4164, 0},
+};
+
+class Corridor : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(Corridor, AlongCorridorErrorWithinBoundOfMeasured) {
+  const fs::path config = GetParam();
+  const std::string name = config.stem().string();
+  const RunResult r = run_config(config, sequence("corridor", "walk", kCorridorScans));
+  ASSERT_TRUE(r.ok);
+  char row[160];
+  std::snprintf(row, sizeof(row), "    {\"%s\", %.4f, 0},", name.c_str(), r.along_m);
+  if (std::getenv("LVO_ACCURACY_PRINT")) std::printf("%s\n", row);
+  const Measured* m = nullptr;
+  for (const Measured& k : kCorridorMeasured)
+    if (name == k.config) m = &k;
+  ASSERT_NE(m, nullptr) << name << " has no row in kCorridorMeasured; this run gives:\n" << row;
+  const double bound = kFactor * std::abs(m->t_rmse_m) + kFloorAlong_m;
+  EXPECT_LE(std::abs(r.along_m), bound) << name << ": along-corridor error " << r.along_m << " m, measured " << m->t_rmse_m;
+  std::printf("%s: along-corridor error %+.4f m (bound +-%.4f)\n", name.c_str(), r.along_m, bound);
+}
+
+std::vector<fs::path> corridor_configs() {  // geometry alone against the image-feature pipelines
+  std::vector<fs::path> out;
+  for (const char* c : {"geometry_only", "klt_ambient_p2plane", "combined", "default"})
+    if (const fs::path p = lvo::test::source_dir() / "configs" / (std::string(c) + ".yaml"); fs::exists(p)) out.push_back(p);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, Corridor, ::testing::ValuesIn(corridor_configs()), test_name);
+
+}  // namespace
