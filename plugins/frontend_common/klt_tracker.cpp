@@ -114,7 +114,7 @@ void KltTracker::prepare(const FrameImage& frame) {
       frame, [&](const Pyramid& c) { return c.max_level >= config_.pyramid_levels && (!response || !c.response.eig.empty()); },
       [&](const FrameImage& f) {
         Pyramid p = build_pyramid(f, config_.pyramid_levels);
-        if (response) p.response = corner_response(p.padded.image);
+        if (response) p.response = corner_response(p.padded.image, true);
         return p;
       });
 }
@@ -245,7 +245,7 @@ void KltTracker::top_up(const FrameImage& frame, const Pyramid& pyr) {
   pick_mask(cv::Rect(padded.band_x, padded.band_y, frame.image.cols, frame.image.rows)).setTo(255, allowed);
   std::vector<cv::Point2f> corners;
   std::vector<float> quality;
-  const CornerResponse response = pyr.response.eig.empty() ? corner_response(padded.image) : pyr.response;
+  const CornerResponse response = pyr.response.eig.empty() ? corner_response(padded.image, false) : pyr.response;
   select_corners(response, pick_mask, 4 * wanted, config_.quality_level, config_.min_distance_px, corners, quality);
   for (cv::Point2f& c : corners) c = padded.to_original(c);
   drop_seam_neighbours(corners, quality, frame.image.cols, config_.min_distance_px);

@@ -246,16 +246,18 @@ TEST(CornerSelection, PicksExactlyWhatGoodFeaturesToTrackPicks) {
           std::vector<cv::Point2f> expected, got;
           std::vector<float> expected_q, got_q;
           cv::goodFeaturesToTrack(image, expected, max_corners, 0.01, min_distance, m, expected_q, 3, 3, false, 0.04);
-          select_corners(corner_response(image), m, max_corners, 0.01, min_distance, got, got_q);
-          ASSERT_EQ(got.size(), expected.size()) << max_corners << " " << min_distance;
-          for (size_t i = 0; i < got.size(); ++i) {
-            ASSERT_EQ(got[i], expected[i]) << "corner " << i;
-            ASSERT_EQ(got_q[i], expected_q[i]) << "corner " << i;
+          for (bool ahead : {false, true}) {  // on demand, and sorted ahead as prepare() does
+            select_corners(corner_response(image, ahead), m, max_corners, 0.01, min_distance, got, got_q);
+            ASSERT_EQ(got.size(), expected.size()) << max_corners << " " << min_distance << " " << ahead;
+            for (size_t i = 0; i < got.size(); ++i) {
+              ASSERT_EQ(got[i], expected[i]) << "corner " << i << " " << ahead;
+              ASSERT_EQ(got_q[i], expected_q[i]) << "corner " << i << " " << ahead;
+            }
+            compared += got.size();
           }
-          compared += got.size();
         }
   }
-  EXPECT_GT(compared, 10000u);
+  EXPECT_GT(compared, 20000u);
 }
 
 }  // namespace
