@@ -199,9 +199,10 @@ typedef struct lvo_pose_out {
   uint32_t struct_size;
   double T_prev_cur[16];  /**< p_prev = T_prev_cur * p_cur */
   double rmse_m;          /**< residual RMS over the used correspondences */
-  double condition;       /**< how well the spread pins the rotation down, in [0, 1]: (l0+l1)/(l1+l2) of the
-                               eigenvalues l0<=l1<=l2 of the centred point spread; 0 = collinear (degenerate),
-                               a flat non-collinear set is fine */
+  double condition;       /**< how well the data pin the motion down, in [0, 1], 0 = degenerate; solver-specific
+                               (umeyama: (l0+l1)/(l1+l2) of the eigenvalues l0<=l1<=l2 of the centred point
+                               spread, 0 = collinear, a flat non-collinear set is fine; p2plane: smallest /
+                               largest eigenvalue of its normal equations, rotation scaled by the RMS range) */
   uint64_t num_used;      /**< correspondences used */
   /* ABI 1.1 */
   /** 1 if the solver estimated the velocity of the cur sensor during its sweep (needs
