@@ -150,7 +150,7 @@ TEST(RunBench, PreloadedAndStreamedOnTheRealRecording) {
     EXPECT_GT(r.stages.at("decode").median_ms, 0.0);
     EXPECT_GT(r.scans_per_s, 0.0);
     EXPECT_GT(r.peak_rss_mb, 0.0);
-    EXPECT_EQ(r.opencv_threads, o.threads);
+    EXPECT_EQ(r.opencv_threads, 1) << "one thread, or 3 scans: shorter than the pool calibration";
   }
 }
 

@@ -8,13 +8,13 @@
 
 #include <Eigen/Geometry>
 
-#include <opencv2/core.hpp>
 #include <spdlog/spdlog.h>
 
 #include "bench/process_stats.hpp"
 #include "lvo/bench/bench.hpp"
 #include "lvo/errors.hpp"
 #include "lvo/runner/odometry.hpp"
+#include "runner/pipelined_run.hpp"
 
 namespace lvo::bench {
 
@@ -58,11 +58,9 @@ struct Samples {
 BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
   if (o.threads < 1 || o.threads > 2) throw InputError("bench: --threads must be 1 or 2");
   if (o.repeat < 1) throw InputError("bench: --repeat must be >= 1");
-  // Single-thread figures must be single thread: OpenCV's pool (shared by the plugins, which
-  // load the same libopencv_core) runs its parallel loops inline with 1 thread. With 2 (as
-  // `lvo run --threads 2`), the stages use the pool too (LK over points, the ORB detector's
-  // bands), so the core the other pipeline stage leaves idle is used. Results do not depend on it.
-  cv::setNumThreads(o.threads);
+  // OpenCV's pool (shared by the plugins, which load the same libopencv_core) is sized by
+  // run_pipelined as in `lvo run`: 1 with one thread (single-thread figures are one core), 1 or 2
+  // with two, by which stage is longer. Results do not depend on it.
 
   BenchResult r;
   r.config = config.file;
@@ -71,7 +69,6 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
   r.machine = machine_description();
   r.threads = o.threads;
   r.repeat = o.repeat;
-  r.opencv_threads = cv::getNumThreads();
   r.loadavg_start = loadavg_1min();
 
   Samples samples;
@@ -104,10 +101,13 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
   // CPU time of each stage on its own thread: how balanced the two pipeline stages are, a
   // figure the machine's load hardly changes (wall-clock speedups it does).
   double produce_cpu_s = 0, consume_cpu_s = 0;
+  auto add_cpu = [&](const StageCpu& c) {
+    produce_cpu_s += c.produce_s;
+    consume_cpu_s += c.consume_s;
+    r.opencv_threads = c.opencv_threads;
+  };
   const std::function<void(ProjectedScan&&)> consume = [&](ProjectedScan&& projected) {
-    const double c0 = thread_cpu_seconds();
     const ScanRecord rec = odometry.finish(std::move(projected));
-    consume_cpu_s += thread_cpu_seconds() - c0;
     ++r.scans;
     if (rec.status == "fallback") ++r.fallbacks;
     if (!rec.step.has_step) return;
@@ -129,27 +129,21 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
       auto source = open_scan_source(o.input_path, o.source);
       if (pass == 0) spdlog::info("input: {} (streamed)", source->describe());
       uint64_t n = 0;
-      run_two_stage<ProjectedScan>(o.threads, [&]() -> std::optional<ProjectedScan> {
+      add_cpu(run_pipelined<ProjectedScan>(o.threads, [&]() -> std::optional<ProjectedScan> {
         if (o.max_scans != 0 && n >= o.max_scans) return std::nullopt;
-        const double c0 = thread_cpu_seconds();
         const auto td = Clock::now();
         std::optional<LidarScan> scan = source->next();
         if (!scan) return std::nullopt;
         ++n;
         samples.decode.push_back(std::chrono::duration<double, std::milli>(Clock::now() - td).count());
-        ProjectedScan projected = odometry.prepare(std::make_shared<const LidarScan>(std::move(*scan)));
-        produce_cpu_s += thread_cpu_seconds() - c0;
-        return projected;
-      }, consume);
+        return odometry.prepare(std::make_shared<const LidarScan>(std::move(*scan)));
+      }, consume));
     } else {
       size_t next = 0;
-      run_two_stage<ProjectedScan>(o.threads, [&]() -> std::optional<ProjectedScan> {
+      add_cpu(run_pipelined<ProjectedScan>(o.threads, [&]() -> std::optional<ProjectedScan> {
         if (next >= scans.size()) return std::nullopt;
-        const double c0 = thread_cpu_seconds();
-        ProjectedScan projected = odometry.prepare(scans[next++]);
-        produce_cpu_s += thread_cpu_seconds() - c0;
-        return projected;
-      }, consume);
+        return odometry.prepare(scans[next++]);
+      }, consume));
     }
     if (pass == 0) r.rss_after_first_pass_mb = rss_mb();
     const int done = pass + 1;

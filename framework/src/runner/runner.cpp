@@ -1,11 +1,9 @@
 #include "lvo/runner/runner.hpp"
 
-#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 
-#include <opencv2/core.hpp>
 #include <spdlog/spdlog.h>
 
 #include "lvo/errors.hpp"
@@ -14,6 +12,7 @@
 #include "lvo/runner/odometry.hpp"
 #include "lvo/runner/trajectory_writers.hpp"
 #include "eval/json_writer.hpp"
+#include "runner/pipelined_run.hpp"
 #include "runner/progress.hpp"
 
 namespace fs = std::filesystem;
@@ -65,10 +64,7 @@ RunSummary run_odometry(const PipelineConfig& config, const RunOptions& options)
   if (!options.map_path.empty()) map.emplace(options.map_voxel_m, options.map_max_points);
 
   // threads >= 2: decode, projection and the frontends' per-frame detection (prepare) of scan
-  // k+1 overlap the rest of scan k (same results). OpenCV's pool gets the same budget, as in
-  // `lvo bench`: --threads 1 is one core; with 2, the parallel loops of whichever stage is
-  // running (ORB's FAST bands, LK over points) take the core the other stage leaves idle.
-  cv::setNumThreads(std::max(1, options.threads));
+  // k+1 overlap the rest of scan k (same results); run_pipelined sizes OpenCV's pool.
   Odometry& odometry = *odometry_ptr;
   uint64_t produced = 0;
   const std::function<std::optional<ProjectedScan>()> produce = [&]() -> std::optional<ProjectedScan> {
@@ -89,7 +85,7 @@ RunSummary run_odometry(const PipelineConfig& config, const RunOptions& options)
     ++summary.scans;
     progress.update(summary.scans, summary.fallbacks);
   };
-  run_two_stage<ProjectedScan>(options.threads, produce, consume);
+  run_pipelined<ProjectedScan>(options.threads, produce, consume);
   progress.finish();
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (summary.scans == 0) throw InputError(options.input_path + ": no complete scan in the input");
