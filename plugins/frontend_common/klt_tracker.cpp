@@ -191,14 +191,12 @@ void KltTracker::track_into(const FrameImage& cur, const Pyramid& prev_pyr, cons
   const int flags = prediction.available() ? cv::OPTFLOW_USE_INITIAL_FLOW : 0;
   const cv::Size win(config_.win_size_px, config_.win_size_px);
   const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, config_.max_iterations, 0.01);
+  predicted_ = p1_;  // LK overwrites p1_
   cv::calcOpticalFlowPyrLK(prev_pyr.levels, cur_pyr.levels, p0_, p1_, ok_fwd_, err_, win, max_level, stop, flags);
   // Backward from where the forward pass ended, started at the mirror of the prediction (the
   // same prior, applied the other way), so the check does not start at the answer p0.
   back_.resize(p1_.size());
-  for (size_t i = 0; i < p1_.size(); ++i) {
-    const cv::Point2f predicted = prev_pyr.padded.to_padded(prediction.predict_or_shift(tracks_[i].pt));
-    back_[i] = p1_[i] - (predicted - p0_[i]);
-  }
+  for (size_t i = 0; i < p1_.size(); ++i) back_[i] = p1_[i] - (predicted_[i] - p0_[i]);
   cv::calcOpticalFlowPyrLK(cur_pyr.levels, prev_pyr.levels, p1_, back_, ok_bwd_, err_, win, max_level, stop, flags);
 
   std::vector<Track> alive;

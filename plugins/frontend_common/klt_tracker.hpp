@@ -114,7 +114,7 @@ class KltTracker {
   uint64_t next_id_ = 0;
   size_t num_prev_ = 0, detections_run_ = 0, full_pyramid_retries_ = 0;
   double detect_ms_ = 0;
-  std::vector<cv::Point2f> p0_, p1_, back_;  // LK buffers, reused
+  std::vector<cv::Point2f> p0_, p1_, predicted_, back_;  // LK buffers, reused
   std::vector<uint8_t> ok_fwd_, ok_bwd_;
   std::vector<float> err_;
 };
