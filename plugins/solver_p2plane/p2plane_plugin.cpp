@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "lvo/geometry/abi_points.hpp"
+#include "lvo/geometry/abi_solve_input.hpp"
 #include "lvo/geometry/umeyama.hpp"
 #include "lvo/p2plane/point_to_plane_solver.hpp"
 #include "lvo/sdk/eigen.hpp"
@@ -197,30 +198,10 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
     return o;
   }
 
-  static void check_input(const lvo_solve_input& input) {
-    if (input.count > 0 && input.correspondences == nullptr)
-      throw lvo::sdk::InvalidInput("p2plane: correspondences is NULL with count > 0");
-    if (input.count > std::numeric_limits<uint32_t>::max())
-      throw lvo::sdk::InvalidInput("p2plane: more correspondences than 32-bit indices can address");
-    if (input.indices == nullptr) return;
-    for (uint64_t k = 0; k < input.index_count; ++k)
-      if (input.indices[k] >= input.count)
-        throw lvo::sdk::InvalidInput("p2plane: index " + std::to_string(input.indices[k]) + " >= count " +
-                                     std::to_string(input.count));
-  }
+  static void check_input(const lvo_solve_input& input) { lvo::geometry::check_solve_input(input, "p2plane"); }
 
-  /// input.indices (or all), minus pairs with non-finite coordinates or, when weighting, a
-  /// non-finite or non-positive weight (as umeyama).
   void select_usable(const lvo_solve_input& input, const lvo::geometry::PointPairs& pairs) {
-    subset_.clear();
-    const uint64_t n = input.indices ? input.index_count : input.count;
-    subset_.reserve(n);
-    for (uint64_t k = 0; k < n; ++k) {
-      const uint32_t i = input.indices ? input.indices[k] : static_cast<uint32_t>(k);
-      if (!pairs.p_prev_m[i].allFinite() || !pairs.p_cur_m[i].allFinite()) continue;
-      if (use_weights_ && !(std::isfinite(pairs.weight[i]) && pairs.weight[i] > 0.0)) continue;
-      subset_.push_back(i);
-    }
+    lvo::geometry::select_usable_pairs(input, pairs, use_weights_, subset_);
   }
 
   /// The runner's prediction (ABI 1.1 field; older hosts do not have it), if finite.
