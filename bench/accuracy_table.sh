@@ -12,7 +12,8 @@
 #   1 grid      `lvo compare` of every shipped config (configs/*.yaml that `lvo check` accepts) on the
 #               walk, plus the seed's nine with runner.deskew switched on (temporary YAMLs)
 #   2 ablation  the urban loop: end-point error and drift of klt_ambient with each capability added
-#               (temporary YAMLs made from the shipped configs with sed), combined and default
+#               alone and together (temporary YAMLs made from the shipped configs with sed), the
+#               shipped klt_ambient_p2plane, combined (+ p2plane) and default
 #   3 corridor  along-corridor (body x) error of geometry_only vs the feature pipelines
 # Environment: ACC_WORK (out/accuracy), ACC_OUT ($ACC_WORK/accuracy_tables.md), ACC_JOBS (2,
 # `lvo compare -j`), ACC_SEED (1), ACC_WALK_SCANS, ACC_LOOP_SCANS, ACC_CORRIDOR_SCANS (a loop
@@ -31,8 +32,9 @@ loop_n=${ACC_LOOP_SCANS:-1240}
 corr_n=${ACC_CORRIDOR_SCANS:-910}
 skip=${ACC_SKIP:-}
 mkdir -p "$work"
-start_s=$(date +%s)
+start_s=$(date +%s) started=$(date -u '+%Y-%m-%d %H:%M UTC')
 load_start=$(cut -d' ' -f1 /proc/loadavg)
+commit=$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- configs plugins framework tools || echo ' + uncommitted changes in configs/plugins/framework/tools')
 log() { echo "[accuracy_table $(($(date +%s) - start_s)) s] $*" >&2; }
 
 simulate() {  # scene trajectory scans -> prints the folder (cached; written to .tmp, then renamed)
@@ -97,11 +99,13 @@ fi
 if [[ $skip != *ablation* ]]; then
   loop=$(simulate urban loop "$loop_n")
   base=configs/klt_ambient.yaml p2=configs/klt_ambient_p2plane.yaml
-  abl=("$base" "$(variant klt_ambient+deskew "$base" deskew)" "$(variant klt_ambient+keyframes "$base" keyframes)")
+  # baseline, each capability alone, then combinations (names: source + what the script switched on)
+  abl=("$base" "$(variant klt_ambient+deskew "$base" deskew)" "$(variant klt_ambient+keyframes "$base" keyframes)"
+       "$(variant klt_ambient+p2plane "$base" p2plane)")
   [ -f "$p2" ] && abl+=("$p2")
-  abl+=("$(variant klt_ambient+deskew+keyframes "$base" deskew keyframes)")
-  [ -f "$p2" ] && abl+=("$(variant klt_ambient_p2plane+deskew+keyframes "$p2" deskew keyframes)")
-  [ -f configs/combined.yaml ] && abl+=(configs/combined.yaml "$(variant combined+deskew+keyframes+p2plane configs/combined.yaml deskew keyframes p2plane)")
+  abl+=("$(variant klt_ambient+deskew+keyframes "$base" deskew keyframes)"
+        "$(variant klt_ambient+deskew+keyframes+p2plane "$base" deskew keyframes p2plane)")
+  [ -f configs/combined.yaml ] && abl+=(configs/combined.yaml "$(variant combined+p2plane configs/combined.yaml p2plane)")
   abl+=(configs/default.yaml)
   compare "$work/ablation" "$loop" "${abl[@]}"
   sections+=("ablation|$work/ablation|$loop")
@@ -116,7 +120,7 @@ fi
 
 machine="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores; $(. /etc/os-release && echo "$PRETTY_NAME")"
 btype=$(sed -n 's/^CMAKE_BUILD_TYPE:STRING=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
-header="Measured $(date -u '+%Y-%m-%d %H:%M UTC') at commit $(git rev-parse --short HEAD)$(git diff --quiet -- configs plugins framework || echo ' (+ uncommitted changes)'); \
+header="Measured $started from commit $commit (at the start); \
 ${btype:-unknown} build; $machine; load average $load_start at the start, $(cut -d' ' -f1 /proc/loadavg) at the end; \
 \`lvo compare -j $jobs\` (ms/scan = pipeline time with $jobs runs sharing the cores); $(($(date +%s) - start_s)) s in all."
 
