@@ -32,7 +32,7 @@ constexpr int kCorridorScans = 60;  // corridor walk: straight down the south co
 constexpr double kFactor = 1.5, kFloorT_m = 0.003, kFloorR_deg = 0.03;
 
 // Per-step RMSE on the urban walk (`lvo sim --scene urban --trajectory walk --scans 40 --seed 1`).
-// Measured 2026-12-13 16:45 UTC (commit a543f04) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
+// Measured 2026-12-13 17:05 UTC (commit 84dc076) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
 // --gtest_filter='Configs/Shipped.*'` (prints these rows), Release build.
 struct Measured {
   const char* config;
@@ -43,7 +43,7 @@ constexpr Measured kMeasured[] = {
     {"brisk_intensity", 0.0204, 0.745},
     {"brisk_range", 0.0402, 0.717},
     {"combined", 0.0092, 0.125},
-    {"default", 0.0232, 0.642},
+    {"default", 0.0052, 0.113},
     {"geometry_only", 0.0063, 0.101},
     {"klt_ambient", 0.0232, 0.642},
     {"klt_ambient_p2plane", 0.0052, 0.113},
@@ -136,16 +136,16 @@ INSTANTIATE_TEST_SUITE_P(Configs, Shipped, ::testing::ValuesIn(shipped_configs()
 // The corridor (`lvo sim --scene corridor --trajectory walk --scans 60 --seed 1`): straight down
 // a 2.2 m wide corridor from standing. Along-corridor error = sum of the steps' x error [m] (body
 // x = walking direction; negative = the estimate moved less). The issue expected geometry alone
-// to slide along the corridor axis; in this simulated corridor it does not (door frames, windows
-// and lamps pin the axis; see docs/ACCURACY.md), so no sliding is asserted: every config listed
-// is held to its measured along-corridor error. Measured 2026-12-13 16:45 UTC (commit a543f04) with the command above,
-// --gtest_filter='Configs/Corridor.*'.
+// to slide along the corridor axis; in this simulated corridor it does not (door recesses, window
+// piers, radiators, lamps and the end walls in view pin the axis; docs/ACCURACY.md), so no
+// sliding is asserted: every config listed is held to its measured along-corridor error.
+// Measured 2026-12-13 17:05 UTC (commit 84dc076), --gtest_filter='Configs/Corridor.*'.
 constexpr double kFloorAlong_m = 0.02;
 constexpr Measured kCorridorMeasured[] = {
     {"geometry_only", -0.0657, 0},
     {"klt_ambient_p2plane", -0.0879, 0},
     {"combined", -0.3045, 0},
-    {"default", -0.4164, 0},
+    {"default", -0.0879, 0},
 };
 
 class Corridor : public ::testing::TestWithParam<fs::path> {};
