@@ -63,8 +63,8 @@ fs::path sequence(const std::string& scene, const std::string& trajectory, int s
   fs::create_directories(root);
   const fs::path tmp = root / (dir.filename().string() + ".tmp" + std::to_string(::getpid()));
   fs::remove_all(tmp);
-  const auto r = run_lvo({"sim", "--scene", scene, "--trajectory", trajectory, "--scans", std::to_string(scans), "--seed",
-                          "1", "-o", tmp.string(), "--log-level", "warn"});
+  const auto r = run_lvo({"sim", "--scene", scene, "--trajectory", trajectory, "--scans", std::to_string(scans),
+                          "--seed", "1", "-o", tmp.string(), "--log-level", "warn"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   std::error_code ec;
   if (r.exit_code == 0) fs::rename(tmp, dir, ec);  // fails if another test got there first: theirs is as good
@@ -116,8 +116,8 @@ TEST_P(Shipped, PerStepErrorWithinBoundOfMeasured) {
   const Measured* m = nullptr;
   for (const Measured& k : kMeasured)
     if (name == k.config) m = &k;
-  ASSERT_NE(m, nullptr) << "configs/" << name << ".yaml has no measured row in kMeasured (tests/accuracy/accuracy_test.cpp); "
-                        << "this run gives:\n" << row;
+  ASSERT_NE(m, nullptr) << "configs/" << name << ".yaml has no measured row in kMeasured "
+                        << "(tests/accuracy/accuracy_test.cpp); this run gives:\n" << row;
   const double bound_t = kFactor * m->t_rmse_m + kFloorT_m, bound_r = kFactor * m->r_rmse_deg + kFloorR_deg;
   EXPECT_LE(t, bound_t) << name << ": per-step translation RMSE " << t << " m, measured " << m->t_rmse_m;
   EXPECT_LE(rot, bound_r) << name << ": per-step rotation RMSE " << rot << " deg, measured " << m->r_rmse_deg;
@@ -163,14 +163,16 @@ TEST_P(Corridor, AlongCorridorErrorWithinBoundOfMeasured) {
     if (name == k.config) m = &k;
   ASSERT_NE(m, nullptr) << name << " has no row in kCorridorMeasured; this run gives:\n" << row;
   const double bound = kFactor * std::abs(m->t_rmse_m) + kFloorAlong_m;
-  EXPECT_LE(std::abs(r.along_m), bound) << name << ": along-corridor error " << r.along_m << " m, measured " << m->t_rmse_m;
+  EXPECT_LE(std::abs(r.along_m), bound) << name << ": along-corridor error " << r.along_m << " m, measured "
+                                        << m->t_rmse_m;
   std::printf("%s: along-corridor error %+.4f m (bound +-%.4f)\n", name.c_str(), r.along_m, bound);
 }
 
 std::vector<fs::path> corridor_configs() {  // geometry alone against the image-feature pipelines
   std::vector<fs::path> out;
   for (const char* c : {"geometry_only", "klt_ambient_p2plane", "combined", "default"})
-    if (const fs::path p = lvo::test::source_dir() / "configs" / (std::string(c) + ".yaml"); fs::exists(p)) out.push_back(p);
+    if (const fs::path p = lvo::test::source_dir() / "configs" / (std::string(c) + ".yaml"); fs::exists(p))
+      out.push_back(p);
   return out;
 }
 
