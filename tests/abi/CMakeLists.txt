@@ -1,9 +1,10 @@
 # ABI tests: fixture libraries that misbehave, each in its own folder (never in the plugin dir).
 set(LVO_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
 # case id -> name: 0 good, 1 wrong major, 2 newer minor, 3 no entry point, 4 throwing create,
-# 5/6 two libraries with the same plugin name.
+# 5 an ABI 1.0 frontend (vtable without prepare); two libraries with the same plugin name.
 set(_cases "good:0:fixture_good" "wrong_major:1:fixture_major" "newer_minor:2:fixture_minor"
-           "no_entry:3:fixture_noentry" "throwing_create:4:fixture_throws" "dup_a:0:fixture_dup" "dup_b:0:fixture_dup")
+           "no_entry:3:fixture_noentry" "throwing_create:4:fixture_throws" "dup_a:0:fixture_dup" "dup_b:0:fixture_dup"
+           "abi10_frontend:5:fixture_abi10")
 set(_fixture_targets "")
 foreach(c ${_cases})
   string(REPLACE ":" ";" parts ${c})

@@ -113,6 +113,22 @@ TEST(Abi, ExceptionInACallBecomesStatusAndMessage) {
   }
 }
 
+TEST(Abi, AnAbi10FrontendWithoutPrepareLoadsAndMatches) {
+  lvo::host::PluginRegistry registry;
+  ASSERT_TRUE(registry.load_file(fixture("abi10_frontend"))) << (registry.problems().empty() ? "" : registry.problems()[0]);
+  const lvo::host::PluginInfo* info = registry.find(LVO_KIND_FEATURE_FRONTEND, "fixture_abi10");
+  ASSERT_NE(info, nullptr);
+  lvo::host::FrontendInstance frontend(*info, lvo::host::ParamValues{});
+  EXPECT_FALSE(frontend.has_prepare());
+  lvo_frame_view frame{};
+  frame.struct_size = sizeof(frame);
+  frontend.prepare(frame);  // a no-op: the host must not read past the 1.0 table
+  lvo_correspondences_2d_out out{};
+  frontend.match(frame, frame, nullptr, out);
+  ASSERT_EQ(out.count, 1u);
+  EXPECT_FLOAT_EQ(out.data[0].u_cur, 3.5f);
+}
+
 TEST(Abi, InstanceIsDestroyedBeforeItsLibraryIsUnloaded) {
   lvo::test::TempDir dir;
   const std::string log = (dir.path() / "events.log").string();

@@ -67,7 +67,7 @@ namespace {
 uint32_t vtable_size(lvo_plugin_kind kind) {
   switch (kind) {
     case LVO_KIND_PROJECTOR: return sizeof(lvo_projector_vtable);
-    case LVO_KIND_FEATURE_FRONTEND: return sizeof(lvo_frontend_vtable);
+    case LVO_KIND_FEATURE_FRONTEND: return offsetof(lvo_frontend_vtable, prepare);  // prepare: ABI 1.1
     case LVO_KIND_OUTLIER_REJECTOR: return sizeof(lvo_rejector_vtable);
     default: return sizeof(lvo_solver_vtable);
   }
