@@ -18,8 +18,6 @@ struct RunOptions {
   std::string map_path;        ///< non-empty: accumulate a voxel map and write it there (binary PLY)
   double map_voxel_m = 0.1;    ///< initial voxel edge of the map
   size_t map_max_points = 2'000'000;  ///< memory bound: the map coarsens to stay below this
-  /// 1: everything on the calling thread. 2: decode + projection of the next scan run on a
-  /// second thread while the current scan's features .. solver run (identical results).
   /// 1: everything on one core (OpenCV too). 2: decode, projection and the frontends' prepare()
   /// (detection) of scan k+1 overlap the rest of scan k on a second thread; OpenCV gets a pool of 1 or 2,
   /// chosen from the first scans' stage times. Results are identical either way.
