@@ -1,8 +1,9 @@
 // Accuracy regression (issue 8): every shipped config, run through the CLI on a short simulated
 // urban walk, keeps its per-step error (docs/METRICS.md section 5) within a bound of the value
-// measured when the bound was set; in the simulated corridor the feature pipelines hold the
-// along-corridor motion. Simulated data only (cached in LVO_ACCURACY_DATA_DIR); timing is never
-// asserted. A new config needs a row in kMeasured: the failure message prints it.
+// measured when the bound was set; in the simulated corridor, geometry alone and the feature
+// pipelines keep their measured along-corridor error. Simulated data only (cached in
+// LVO_ACCURACY_DATA_DIR); timing is never asserted. A new config needs a row in kMeasured: the
+// failure message prints it.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
