@@ -122,7 +122,7 @@ machine="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(
 btype=$(sed -n 's/^CMAKE_BUILD_TYPE:STRING=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
 header="Measured $started from commit $commit (at the start); \
 ${btype:-unknown} build; $machine; load average $load_start at the start, $(cut -d' ' -f1 /proc/loadavg) at the end; \
-\`lvo compare -j $jobs\` (ms/scan = pipeline time with $jobs runs sharing the cores); $(($(date +%s) - start_s)) s in all."
+\`lvo compare -j $jobs\` (ms/scan = pipeline time with $jobs runs sharing the cores); $(($(date +%s) - start_s)) s in all.${ACC_REUSE:+ ACC_REUSE: tables from comparisons run earlier, the header is of this call.}"
 
 python3 - "$header" "$(printf '%s\n' "${skipped[@]+"${skipped[@]}"}")" "${sections[@]}" > "$out_md" <<'PY'
 import csv, math, os, re, sys
@@ -210,18 +210,19 @@ for kind, cdir, sim in sections:
     elif kind == "ablation":
         order = list(rows)  # the order of the -c list
         out += [f"### Ablation: loop around the block ({simname})", "",
-                "End point = last estimated pose against the last GT pose, both in the first scan's frame (no alignment; the loop ends where it began). Variants other than the shipped configs are the shipped YAML with the listed switches added by the script.", "",
-                "| config | solver, runner | end-point error [m] | [% of path] | end-point error [deg] | drift [%] | drift [deg/m] | ATE [m] | step RMSE t [m] / r [deg] | fallbacks | ms/scan |",
-                "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+                "End point = last estimated pose against the last GT pose, both in the first scan's frame (no alignment; the loop ends where it began). Step yaw mean = the mean of E_i's yaw (a bias here accumulates over the lap). Variants other than the shipped configs are the shipped YAML with the switches in their name added by the script.", "",
+                "| config | solver, runner | end-point error [m] | [% of path] | end-point error [deg] | drift [%] | drift [deg/m] | ATE [m] | step RMSE t [m] / r [deg] | step yaw mean [deg] | fallbacks | ms/scan |",
+                "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for label in order:
             r = rows[label]
             s = None if failed(r) else run_stats(os.path.join(cdir, label), gt)
             if s is None:
-                out.append(f"| {label} | {features(label)} | failed: {r['status'][:80]} |" + " |" * 8); continue
-            out.append("| %s | %s | %.3f | %.2f | %.3f | %s | %s | %s | %s / %s | %s | %s |" % (
+                out.append(f"| {label} | {features(label)} | failed: {r['status'][:80]} |" + " |" * 9); continue
+            out.append("| %s | %s | %.3f | %.2f | %.3f | %s | %s | %s | %s / %s | %s | %s | %s |" % (
                 label, features(label), s["end_t"], 100 * s["end_t"] / s["path"], s["end_r"], fmt(num(r, "drift_t_pct"), 2),
                 fmt(num(r, "drift_r_deg_per_m"), 4), fmt(num(r, "ate_rmse_m"), 3), fmt(num(r, "step_t_rmse_m"), 4),
-                fmt(num(r, "step_r_rmse_deg"), 3), fmt(num(r, "fallbacks"), 0), fmt(num(r, "ms_per_scan"), 1)))
+                fmt(num(r, "step_r_rmse_deg"), 3), fmt(num(r, "step_yaw_mean_deg"), 4), fmt(num(r, "fallbacks"), 0),
+                fmt(num(r, "ms_per_scan"), 1)))
         if rows: out += ["", f"GT path {s['path']:.1f} m, {s['poses']} poses." if s else ""]
     else:
         out += [f"### Degenerate geometry: the corridor loop ({simname})", "",
