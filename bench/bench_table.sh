@@ -9,6 +9,7 @@
 #   OS-1-128 real   the 3-scan sample, RNG15_RFL8_NIR8 (no intensity), 20 passes
 #   OS-2-128 yaw    the one real OS-2-128 scan (has intensity) as a 50-scan sequence rotated
 #                   8 columns per scan (exact yaw: the step error column is against it)
+# Then a second table: --threads 1 vs --threads 2 on the sim walk (the pipelined runner).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -16,7 +17,8 @@ lvo=$build/bin/lvo
 data=${LVO_DATA_DIR:-../shared/data}/ouster-sdk/pcaps
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-configs=(configs/{orb,klt,brisk}_{intensity,ambient,range}.yaml configs/default.yaml)
+configs=(configs/{orb,klt,brisk}_{intensity,ambient,range}.yaml configs/combined.yaml configs/klt_ambient_p2plane.yaml
+         configs/default.yaml)
 
 inputs=()  # "label|bench arguments"
 if "$lvo" help 2>/dev/null | grep -q '^  sim '; then
@@ -62,3 +64,17 @@ echo
 echo "| config | input | total ms median / p95 | scans/s | decode ms | project | detect | match | lift+reject+solve | CPU ms/scan | peak RSS MB | step error deg / m (median) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 printf '%s\n' "${rows[@]}"
+
+# --threads 2 (decode, projection and detection of scan k+1 overlap the rest of scan k).
+if [ -n "${sim:-}" ]; then
+  echo
+  echo "| config (sim urban walk) | scans/s, --threads 1 | scans/s, --threads 2 | ratio |"
+  echo "|---|---|---|---|"
+  for name in orb_intensity klt_intensity klt_ambient default; do
+    s1=$("$lvo" bench -c "configs/$name.yaml" -i "$sim/scan.pcap" --threads 1 -o "$work/t1.json" --log-level error > /dev/null &&
+         python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['scans_per_s'])" "$work/t1.json")
+    s2=$("$lvo" bench -c "configs/$name.yaml" -i "$sim/scan.pcap" --threads 2 -o "$work/t2.json" --log-level error > /dev/null &&
+         python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['scans_per_s'])" "$work/t2.json")
+    python3 -c "import sys; a, b = float(sys.argv[2]), float(sys.argv[3]); print('| %s | %.0f | %.0f | %.2fx |' % (sys.argv[1], a, b, b / a))" "$name" "$s1" "$s2"
+  done
+fi
