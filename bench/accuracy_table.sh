@@ -19,6 +19,9 @@
 # `lvo compare -j`), ACC_SEED (1), ACC_WALK_SCANS, ACC_LOOP_SCANS, ACC_CORRIDOR_SCANS (a loop
 # with fewer scans is the same lap walked faster), ACC_SKIP=grid,ablation,corridor (leave out),
 # ACC_REUSE=1 (keep existing comparisons: only redo the tables).
+# Time on the 2-core machine (2026-12-13, under load from other work): 7.3 min with the
+# simulations cached; simulating them costs ~12 CPU-minutes more (28 min wall at load 6-7).
+# Quick check: ACC_WORK=/tmp/q ACC_WALK_SCANS=15 ACC_LOOP_SCANS=20 ACC_CORRIDOR_SCANS=20 (25 s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
