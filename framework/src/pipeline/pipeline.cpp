@@ -440,12 +440,17 @@ struct Pipeline::Impl {
     // This scan's sweep velocity: the solver's continuous-time estimate (anchored), else the step's motion.
     if (r.ok && consecutive && dt_s > 0.0) velocity_ref_anchor = velocity_of_step(r.T_prev_cur, dt_s);
     velocity_last.reset();
-    if (r.ok && sweep_correction && velocity_ref_anchor) {
+    if (r.ok && sweep_correction) {
+      // guess + correction; against the previous scan, the reference's level is re-anchored too.
+      // (Against an older keyframe it is not: the solver's prior holds the correction near the
+      // guess, so adding the keyframe's anchor offset every step would accumulate it.)
       SweepVelocity v = velocity_cur_applied;
-      v.angular_rad_per_s += sweep_correction->angular_rad_per_s + velocity_ref_anchor->angular_rad_per_s -
-                             velocity_ref_applied.angular_rad_per_s;
-      v.linear_m_per_s += sweep_correction->linear_m_per_s + velocity_ref_anchor->linear_m_per_s -
-                          velocity_ref_applied.linear_m_per_s;
+      v.angular_rad_per_s += sweep_correction->angular_rad_per_s;
+      v.linear_m_per_s += sweep_correction->linear_m_per_s;
+      if (consecutive && velocity_ref_anchor) {
+        v.angular_rad_per_s += velocity_ref_anchor->angular_rad_per_s - velocity_ref_applied.angular_rad_per_s;
+        v.linear_m_per_s += velocity_ref_anchor->linear_m_per_s - velocity_ref_applied.linear_m_per_s;
+      }
       velocity_last = v;
     } else if (r.ok && dt_s > 0.0) {
       velocity_last = velocity_of_step(r.T_prev_cur, dt_s);
