@@ -8,10 +8,13 @@
 #include <thread>
 
 #include "default_params.hpp"
+#include "identical_matches.hpp"
 #include "frontend_params.hpp"
 #include "synthetic_scene.hpp"
 
 namespace {
+
+using lvo::test::expect_identical;
 
 using namespace lvo::image;
 using lvo::test::DefaultParams;
@@ -43,17 +46,6 @@ class DescriptorFrontendTest : public ::testing::TestWithParam<Flavour> {
   }
 };
 
-// Bit for bit: prepare() and the cache change where the work is done, never a number.
-void expect_identical(const std::vector<PixelMatch>& a, const std::vector<PixelMatch>& b, const std::string& what) {
-  ASSERT_EQ(a.size(), b.size()) << what;
-  for (size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(a[i].prev.x, b[i].prev.x) << what << " match " << i;
-    ASSERT_EQ(a[i].prev.y, b[i].prev.y) << what << " match " << i;
-    ASSERT_EQ(a[i].cur.x, b[i].cur.x) << what << " match " << i;
-    ASSERT_EQ(a[i].cur.y, b[i].cur.y) << what << " match " << i;
-    ASSERT_EQ(a[i].score, b[i].score) << what << " match " << i;
-  }
-}
 
 TEST_P(DescriptorFrontendTest, CircularShiftAcrossTheSeam) {
   DescriptorFrontend frontend = make();
