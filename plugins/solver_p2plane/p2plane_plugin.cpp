@@ -108,7 +108,7 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
       : seed_from_hint_(params.get_string("seed") == "hint"),
         continuous_time_(params.get_bool("continuous_time")),
         use_weights_(params.get_bool("use_weights")),
-        limits_(limits_from(params)),
+        limits_(lvo::geometry::degeneracy_limits_from(params)),
         solver_(options_from(params)) {}
 
   void solve(const lvo_solve_input& input, lvo_pose_out& out) override {
@@ -153,14 +153,6 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
   }
 
  private:
-  static lvo::geometry::DegeneracyLimits limits_from(const lvo::sdk::Params& params) {
-    lvo::geometry::DegeneracyLimits l;
-    l.min_correspondences = static_cast<std::size_t>(params.get_int("min_correspondences"));
-    l.min_shape_condition = params.get_double("min_condition");
-    l.min_relative_spread = params.get_double("min_relative_spread");
-    return l;
-  }
-
   static lvo::p2plane::SolverOptions options_from(const lvo::sdk::Params& params) {
     lvo::p2plane::SolverOptions o;
     o.samples.row_stride = static_cast<int>(params.get_int("row_stride"));

@@ -60,7 +60,7 @@ class UmeyamaSolver final : public lvo::sdk::PoseSolver {
   explicit UmeyamaSolver(const lvo::sdk::Params& params)
       : use_weights_(params.get_bool("use_weights")),
         continuous_time_(params.get_bool("continuous_time")),
-        limits_(limits_from(params)),
+        limits_(lvo::geometry::degeneracy_limits_from(params)),
         refine_(refine_from(params)) {
     sweep_.point_sigma_m = params.get_double("sweep_point_sigma_m");
     sweep_.prior_sigma_angular_rad_per_s = params.get_double("sweep_prior_deg_per_s") * M_PI / 180.0;
@@ -104,14 +104,6 @@ class UmeyamaSolver final : public lvo::sdk::PoseSolver {
   }
 
  private:
-  static lvo::geometry::DegeneracyLimits limits_from(const lvo::sdk::Params& params) {
-    lvo::geometry::DegeneracyLimits l;
-    l.min_correspondences = static_cast<std::size_t>(params.get_int("min_correspondences"));
-    l.min_shape_condition = params.get_double("min_condition");
-    l.min_relative_spread = params.get_double("min_relative_spread");
-    return l;
-  }
-
   static lvo::geometry::RefineOptions refine_from(const lvo::sdk::Params& params) {
     lvo::geometry::RefineOptions r;
     r.max_iterations = static_cast<int>(params.get_int("refine_iterations"));

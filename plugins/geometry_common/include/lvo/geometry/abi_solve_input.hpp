@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lvo/geometry/rigid_motion.hpp"
+#include "lvo/geometry/umeyama.hpp"
 #include "lvo/sdk/plugin.hpp"
 
 namespace lvo::geometry {
@@ -39,6 +40,15 @@ inline void select_usable_pairs(const lvo_solve_input& input, const PointPairs& 
     if (use_weights && !(std::isfinite(pairs.weight[i]) && pairs.weight[i] > 0.0)) continue;
     subset.push_back(i);
   }
+}
+
+/// The degeneracy limits from a solver's min_correspondences / min_condition / min_relative_spread.
+inline DegeneracyLimits degeneracy_limits_from(const lvo::sdk::Params& params) {
+  DegeneracyLimits l;
+  l.min_correspondences = static_cast<std::size_t>(params.get_int("min_correspondences"));
+  l.min_shape_condition = params.get_double("min_condition");
+  l.min_relative_spread = params.get_double("min_relative_spread");
+  return l;
 }
 
 }  // namespace lvo::geometry
