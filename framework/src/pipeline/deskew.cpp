@@ -30,8 +30,11 @@ void deskew_scan(const LidarScan& scan, const SweepVelocity& velocity, LidarScan
   // One transform per staggered column (all beams of a column fire together): pose of the
   // sensor at the column's time in the frame of the sensor at the scan time.
   const int W = scan.width, H = scan.height;
-  std::vector<Eigen::Matrix3f> R_scan_column(static_cast<size_t>(W));
-  std::vector<Eigen::Vector3f> t_scan_column(static_cast<size_t>(W));
+  // Per-thread scratch: sized once, no allocation per scan.
+  thread_local std::vector<Eigen::Matrix3f> R_scan_column;
+  thread_local std::vector<Eigen::Vector3f> t_scan_column;
+  R_scan_column.resize(static_cast<size_t>(W));
+  t_scan_column.resize(static_cast<size_t>(W));
   const int64_t t0_ns = scan.timestamp_ns();
   for (int m = 0; m < W; ++m) {
     const double tau_s = static_cast<double>(scan.column_timestamp_ns[static_cast<size_t>(m)] - t0_ns) * 1e-9;
