@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
@@ -23,6 +24,19 @@ RigidMotion RigidMotion::from_matrix(const Eigen::Matrix4d& T_prev_cur) {
   m.R_prev_cur = svd.matrixU() * S * svd.matrixV().transpose();
   m.t_prev_cur = T_prev_cur.topRightCorner<3, 1>();
   return m;
+}
+
+Eigen::Matrix3d exp_so3(const Eigen::Vector3d& rotvec) {
+  const double angle = rotvec.norm();
+  return angle > 0.0 ? Eigen::AngleAxisd(angle, rotvec / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+}
+
+RigidMotion apply_left_increment(const RigidMotion& T, const Eigen::Matrix<double, 6, 1>& xi) {
+  const Eigen::Matrix3d dR = exp_so3(xi.head<3>());
+  RigidMotion out;
+  out.R_prev_cur = dR * T.R_prev_cur;
+  out.t_prev_cur = dR * T.t_prev_cur + xi.tail<3>();
+  return out;
 }
 
 double rotation_angle_between(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {

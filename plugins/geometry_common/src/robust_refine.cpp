@@ -48,17 +48,6 @@ void build_normal_equations(const PointPairs& pairs, IndexSpan indices, const Ri
   }
 }
 
-/// The retraction matching the Jacobian above: R' = Exp(w) R, t' = Exp(w) t + v.
-RigidMotion apply_left_increment(const Vector6d& xi, const RigidMotion& T) {
-  const Eigen::Vector3d w = xi.head<3>();
-  const double angle = w.norm();
-  const Eigen::Matrix3d dR =
-      angle > 0.0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
-  RigidMotion out;
-  out.R_prev_cur = dR * T.R_prev_cur;
-  out.t_prev_cur = dR * T.t_prev_cur + xi.tail<3>();
-  return out;
-}
 
 }  // namespace
 
@@ -124,7 +113,7 @@ RigidMotion refine_levenberg_marquardt(const PointPairs& pairs, IndexSpan indice
       const Vector6d xi = A.ldlt().solve(-g);
       if (!xi.allFinite()) break;
       if (xi.norm() < kNegligibleStep) break;
-      const RigidMotion candidate = apply_left_increment(xi, T);
+      const RigidMotion candidate = apply_left_increment(T, xi);
       const double candidate_cost = total_robust_cost(pairs, indices, candidate, options);
       if (candidate_cost < cost) {
         T = candidate;

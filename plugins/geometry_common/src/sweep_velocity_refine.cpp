@@ -16,10 +16,6 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   return S;
 }
 
-Eigen::Matrix3d exp_so3(const Eigen::Vector3d& rotvec) {
-  const double angle = rotvec.norm();
-  return angle > 1e-15 ? Eigen::AngleAxisd(angle, rotvec / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
-}
 
 }  // namespace
 
@@ -75,9 +71,7 @@ SweepRefineResult refine_with_sweep_velocity(const PointPairs& pairs, IndexSpan 
     g.segment<3>(9) += prior_w_v * v;
     const Eigen::Matrix<double, 12, 1> step = H.ldlt().solve(-g);
     if (!step.allFinite()) break;
-    const Eigen::Matrix3d dR = exp_so3(step.segment<3>(0));
-    out.T_prev_cur.R_prev_cur = dR * out.T_prev_cur.R_prev_cur;
-    out.T_prev_cur.t_prev_cur = dR * out.T_prev_cur.t_prev_cur + step.segment<3>(3);
+    out.T_prev_cur = apply_left_increment(out.T_prev_cur, step.head<6>());
     omega += step.segment<3>(6);
     v += step.segment<3>(9);
     if (step.segment<3>(0).norm() < 1e-8 && step.segment<3>(3).norm() < 1e-7) break;

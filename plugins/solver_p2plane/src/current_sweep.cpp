@@ -6,16 +6,11 @@
 
 #include <Eigen/Geometry>
 
+#include "lvo/geometry/rigid_motion.hpp"
+
 namespace lvo::p2plane {
 
-namespace {
-
-Eigen::Matrix3d exp_so3(const Eigen::Vector3d& rotvec) {
-  const double angle = rotvec.norm();
-  return angle > 1e-12 ? Eigen::AngleAxisd(angle, rotvec / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
-}
-
-}  // namespace
+using geometry::exp_so3;
 
 void CurrentSweep::set(const double applied[6], const int64_t* column_timestamp_ns, const int32_t* pixel_shift_by_row,
                        int height, int width) {

@@ -49,16 +49,6 @@ std::string format_failure(const char* what, double a, double b) {
 
 }  // namespace
 
-RigidMotion apply_left_increment(const RigidMotion& T, const Eigen::Matrix<double, 6, 1>& xi) {
-  const Eigen::Vector3d omega = xi.head<3>();
-  const double angle = omega.norm();
-  const Eigen::Matrix3d R_d =
-      angle > 0.0 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
-  RigidMotion out;
-  out.R_prev_cur = R_d * T.R_prev_cur;
-  out.t_prev_cur = R_d * T.t_prev_cur + xi.tail<3>();
-  return out;
-}
 
 Eigen::Vector3d PointToPlaneSolver::sample_point(std::size_t k) const {
   return continuous_time() ? cur_sweep_->redo(samples_[k].p_m, sample_column_[k]) : samples_[k].p_m;
@@ -340,7 +330,7 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
       result.failure = "the normal equations are not finite";
       return result;
     }
-    T = apply_left_increment(T, step.xi.head<6>());
+    T = geometry::apply_left_increment(T, step.xi.head<6>());
     if (continuous_time())
       cur_sweep_->set_correction(cur_sweep_->angular_correction() + step.xi.segment<3>(6),
                                  cur_sweep_->linear_correction() + step.xi.segment<3>(9));

@@ -37,6 +37,13 @@ struct PointPairs {
 /// Index subset into a PointPairs (ascending is not required by the math).
 using IndexSpan = std::span<const uint32_t>;
 
+/// Rotation matrix of a rotation vector (axis * angle, rad).
+Eigen::Matrix3d exp_so3(const Eigen::Vector3d& rotvec);
+
+/// Exp(xi) * T for xi = (omega rad, upsilon m): R' = Exp(omega) R, t' = Exp(omega) t + upsilon
+/// (the retraction of the left-perturbation Jacobians of the refinements).
+RigidMotion apply_left_increment(const RigidMotion& T, const Eigen::Matrix<double, 6, 1>& xi);
+
 /// Rotation angle of R_a^T R_b, radians (geodesic distance on SO(3)); for tests and diagnostics.
 double rotation_angle_between(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b);
 

@@ -154,7 +154,4 @@ class PointToPlaneSolver {
   double lever_arm_m_ = 1.0;  ///< RMS range of the samples: converts rotation to metres
 };
 
-/// Left-multiplies T by Exp(xi), xi = (omega rad, upsilon m): p -> R_d (T p) + upsilon.
-geometry::RigidMotion apply_left_increment(const geometry::RigidMotion& T, const Eigen::Matrix<double, 6, 1>& xi);
-
 }  // namespace lvo::p2plane
