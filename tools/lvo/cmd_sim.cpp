@@ -15,7 +15,7 @@ namespace {
 
 const std::vector<OptionSpec>& sim_options() {
   static const std::vector<OptionSpec> specs = {
-      {"scene", 0, true, "urban | corridor | field (default urban)", "NAME"},
+      {"scene", 0, true, "urban | corridor | field | hallway (default urban)", "NAME"},
       {"trajectory", 0, true, "walk | loop | crawl | spin (default walk)", "NAME"},
       {"scans", 'n', true, "number of scans (default 100; 10 per second at 1024x10)", "N"},
       {"profile", 0, true,
