@@ -1,7 +1,9 @@
 // Accuracy regression (issue 8): every shipped config, run through the CLI on a short simulated
 // urban walk, keeps its per-step error (docs/METRICS.md section 5) within a bound of the value
-// measured when the bound was set; in the simulated corridor, geometry alone and the feature
-// pipelines keep their measured along-corridor error. Simulated data only (cached in
+// measured when the bound was set; in the simulated corridor ring, geometry alone and the feature
+// pipelines keep their measured along-corridor error; in the simulated hallway (flat in geometry,
+// textured for the images) geometry alone slides along the axis and the image-feature pipelines
+// do not. Simulated data only (cached in
 // LVO_ACCURACY_DATA_DIR); timing is never asserted. A new config needs a row in kMeasured: the
 // failure message prints it.
 #include <algorithm>
@@ -28,6 +30,7 @@ namespace {
 
 constexpr int kWalkScans = 40;      // urban walk: 4 s from standing, 4.4 m
 constexpr int kCorridorScans = 60;  // corridor walk: straight down the south corridor, 7.2 m
+constexpr int kHallwayScans = 40;   // hallway walk: 4 s from standing straight down the hallway, 4.4 m
 
 // Bound = kFactor x measured + floor (the floors absorb the run-to-run jitter of a near-zero error).
 constexpr double kFactor = 1.5, kFloorT_m = 0.003, kFloorR_deg = 0.03;
@@ -77,6 +80,7 @@ struct RunResult {
   bool ok = false;
   lvo::eval::Evaluation e;
   double along_m = 0;  ///< sum of the steps' x error (body x = walking direction)
+  double path_m = 0;   ///< ground-truth path length
 };
 
 RunResult run_config(const fs::path& config, const fs::path& seq) {
@@ -91,6 +95,8 @@ RunResult run_config(const fs::path& config, const fs::path& seq) {
   EXPECT_EQ(est.size(), gt.size()) << config << ": every scan has a pose";
   res.e = lvo::eval::evaluate(gt, est, lvo::eval::EvalOptions{});
   for (const auto& c : res.e.step.components) res.along_m += c[0];
+  for (std::size_t i = 1; i < gt.T_world_body.size(); ++i)
+    res.path_m += (gt.T_world_body[i].topRightCorner<3, 1>() - gt.T_world_body[i - 1].topRightCorner<3, 1>()).norm();
   res.ok = true;
   return res;
 }
@@ -134,12 +140,12 @@ std::string test_name(const ::testing::TestParamInfo<fs::path>& info) {
 
 INSTANTIATE_TEST_SUITE_P(Configs, Shipped, ::testing::ValuesIn(shipped_configs()), test_name);
 
-// The corridor (`lvo sim --scene corridor --trajectory walk --scans 60 --seed 1`): straight down
-// a 2.2 m wide corridor from standing. Along-corridor error = sum of the steps' x error [m] (body
-// x = walking direction; negative = the estimate moved less). The issue expected geometry alone
-// to slide along the corridor axis; in this simulated corridor it does not (door recesses, window
-// piers, radiators, lamps and the end walls in view pin the axis; docs/ACCURACY.md), so no
-// sliding is asserted: every config listed is held to its measured along-corridor error.
+// The corridor ring (`lvo sim --scene corridor --trajectory walk --scans 60 --seed 1`): straight
+// down a 2.2 m wide corridor from standing. Along-corridor error = sum of the steps' x error [m]
+// (body x = walking direction; negative = the estimate moved less). In this corridor geometry
+// alone does not slide (door recesses, window piers, radiators, lamps and the end walls in view
+// pin the axis; docs/ACCURACY.md), so every config listed is held to its measured along-corridor
+// error. The sliding is asserted on the hallway below.
 // Measured 2026-12-13 17:05 UTC (commit 84dc076), --gtest_filter='Configs/Corridor.*'.
 constexpr double kFloorAlong_m = 0.02;
 constexpr Measured kCorridorMeasured[] = {
@@ -178,5 +184,55 @@ std::vector<fs::path> corridor_configs() {  // geometry alone against the image-
 }
 
 INSTANTIATE_TEST_SUITE_P(Configs, Corridor, ::testing::ValuesIn(corridor_configs()), test_name);
+
+// The hallway (`lvo sim --scene hallway --trajectory walk --scans 40 --seed 1`): 4 s from
+// standing down a straight 2.4 m wide corridor whose cross-section is the same everywhere (flat
+// walls, floor and ceiling; doors, posters, paint and lamps only in the texture; end walls beyond
+// the maximum range). Geometry cannot observe the motion along it: geometry_only (p2plane,
+// feature_weight 0, seeded by constant velocity) must lose more than kSlideFraction of the path
+// along the axis, while the image-feature pipelines keep their measured along-axis error (bound
+// as for the ring: 1.5 x |measured| + 0.02 m). Measured 2026-12-13 18:40 UTC (commit 41ad916)
+// with LVO_ACCURACY_PRINT=1 --gtest_filter='Configs/Hallway.*', Release build; GT path 4.40 m.
+// geometry_only's row is for the record: it is held to the fraction (measured -91.1 %: it keeps
+// the near-zero speed of the first steps from standing), not to the row.
+constexpr double kSlideFraction = 0.5;
+constexpr Measured kHallwayMeasured[] = {
+    {"geometry_only", -4.0071, 0},        // -91.1 % of the path
+    {"klt_ambient_p2plane", -0.0763, 0},  // -1.7 %, bound 0.134 m (3.0 %)
+    {"combined", -0.0237, 0},             // -0.5 %, bound 0.056 m (1.3 %)
+    {"default", -0.0763, 0},              // -1.7 %, bound 0.134 m (3.0 %)
+};
+
+class Hallway : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(Hallway, GeometryAloneSlidesAlongTheAxisImageFeaturesDoNot) {
+  const fs::path config = GetParam();
+  const std::string name = config.stem().string();
+  const RunResult r = run_config(config, sequence("hallway", "walk", kHallwayScans));
+  ASSERT_TRUE(r.ok);
+  ASSERT_GT(r.path_m, 1.0);
+  const double fraction = r.along_m / r.path_m;
+  char row[160];
+  std::snprintf(row, sizeof(row), "    {\"%s\", %.4f, 0},  // %+.1f %% of %.2f m", name.c_str(), r.along_m, 100 * fraction,
+                r.path_m);
+  if (std::getenv("LVO_ACCURACY_PRINT")) std::printf("%s\n", row);
+  if (name == "geometry_only") {
+    EXPECT_LT(fraction, -kSlideFraction) << "geometry alone should slide along the hallway: along-axis error "
+                                         << r.along_m << " m of " << r.path_m << " m";
+    std::printf("%s: along-axis error %+.4f m = %+.1f %% of the path (must be below %+.0f %%)\n", name.c_str(),
+                r.along_m, 100 * fraction, -100 * kSlideFraction);
+    return;
+  }
+  const Measured* m = nullptr;
+  for (const Measured& k : kHallwayMeasured)
+    if (name == k.config) m = &k;
+  ASSERT_NE(m, nullptr) << name << " has no row in kHallwayMeasured; this run gives:\n" << row;
+  const double bound = kFactor * std::abs(m->t_rmse_m) + kFloorAlong_m;
+  EXPECT_LE(std::abs(r.along_m), bound) << name << ": along-axis error " << r.along_m << " m, measured " << m->t_rmse_m;
+  std::printf("%s: along-axis error %+.4f m = %+.1f %% of the path (bound +-%.4f m)\n", name.c_str(), r.along_m,
+              100 * fraction, bound);
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, Hallway, ::testing::ValuesIn(corridor_configs()), test_name);
 
 }  // namespace
