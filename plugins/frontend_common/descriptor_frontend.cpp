@@ -57,8 +57,10 @@ void build_lk_pyramid(const cv::Mat& image, std::vector<cv::Mat>& pyramid) {
 }  // namespace
 
 DescriptorFrontend::DescriptorFrontend(cv::Ptr<cv::Feature2D> detector, int band_px,
-                                       const DescriptorFrontendConfig& config, DetectFn detect)
-    : detector_(std::move(detector)), detect_(std::move(detect)), band_px_(band_px), config_(config) {
+                                       const DescriptorFrontendConfig& config, DetectFn detect, DescribeFn describe)
+    : detector_(std::move(detector)), detect_(std::move(detect)), describe_(std::move(describe)), band_px_(band_px),
+      config_(config) {
+  if (describe_ && !detect_) throw std::invalid_argument("descriptor frontend: a DescribeFn needs its DetectFn");
   if (!detector_) throw std::invalid_argument("descriptor frontend: no detector");
   if (config_.max_features < 1 || config_.bucket_cell_px < 1 || config_.mask_erosion_px < 0 ||
       config_.detect_oversample < 1)
@@ -136,6 +138,15 @@ DescriptorFrontend::FeatureFrame DescriptorFrontend::detect(const FrameImage& fr
   for (int i : bucket_select(detected, frame.image.size(), config_.bucket_cell_px, config_.max_features))
     out.features.keypoints.push_back(detected[static_cast<size_t>(i)]);
   out.padded.pick_mask.release();  // detection only; the entry may stay cached for many calls
+  // 3. With a DescribeFn (the detector still holds this image's pyramid), describe the kept
+  //    keypoints now, as describe() would (padded coordinates; may drop or reorder them).
+  if (describe_) {
+    std::vector<cv::KeyPoint>& kept = out.features.keypoints;
+    for (cv::KeyPoint& k : kept) k.pt = padded.to_padded(k.pt);
+    describe_(kept, out.features.descriptors);
+    for (cv::KeyPoint& k : kept) k.pt = padded.to_original(k.pt);
+    out.has_descriptors = true;
+  }
   return out;
 }
 
@@ -147,11 +158,14 @@ DescriptorFrontend::FeatureFrame DescriptorFrontend::describe(const FeatureFrame
   if (out.padded.image.empty()) return out;
   // 3. Describe on the padded image, so patches at the seam see the other side of it. The
   //    describer may drop keypoints (too close to the border for its patch).
-  std::vector<cv::KeyPoint> kept = detected.features.keypoints;
-  for (cv::KeyPoint& k : kept) k.pt = out.padded.to_padded(k.pt);
-  detector_->compute(out.padded.image, kept, out.features.descriptors);
-  for (cv::KeyPoint& k : kept) k.pt = out.padded.to_original(k.pt);
-  out.features.keypoints = std::move(kept);
+  if (!detected.has_descriptors) {
+    std::vector<cv::KeyPoint> kept = detected.features.keypoints;
+    for (cv::KeyPoint& k : kept) k.pt = out.padded.to_padded(k.pt);
+    detector_->compute(out.padded.image, kept, out.features.descriptors);
+    for (cv::KeyPoint& k : kept) k.pt = out.padded.to_original(k.pt);
+    out.features.keypoints = std::move(kept);
+    out.has_descriptors = true;
+  }
   if (config_.subpixel) build_lk_pyramid(out.padded.image, out.lk_pyramid);
   return out;
 }

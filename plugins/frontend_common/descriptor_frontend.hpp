@@ -31,11 +31,16 @@ class DescriptorFrontend {
  public:
   /// Keypoint detection on (padded image, pick mask), replacing detector->detect (same result, faster).
   using DetectFn = std::function<void(const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints)>;
+  /// Descriptors of the keypoints kept from the DetectFn call just before (same image, padded
+  /// coordinates), replacing detector->compute (same result); may drop and reorder keypoints as
+  /// compute does.
+  using DescribeFn = std::function<void(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors)>;
 
   /// `band_px`: wrap/mirror band the detector needs (see feature_detectors.hpp). `detect`, if
-  /// given, finds the keypoints; `detector` still describes them.
+  /// given, finds the keypoints; `detector` still describes them, unless `describe` is given:
+  /// then detection describes the kept keypoints at once (in prepare() on a pipelined host).
   DescriptorFrontend(cv::Ptr<cv::Feature2D> detector, int band_px, const DescriptorFrontendConfig& config,
-                     DetectFn detect = {});
+                     DetectFn detect = {}, DescribeFn describe = {});
 
   /// Correspondences prev -> cur, valid until the next call. With a prediction (and
   /// matching.search_radius_px > 0) each prev feature is compared with the cur features near
@@ -67,6 +72,7 @@ class DescriptorFrontend {
     uint64_t id = 0;
     int width = 0, height = 0;
     bool described = false;           // descriptors (and the pyramid) computed
+    bool has_descriptors = false;     // descriptors computed (by detection, with a DescribeFn)
     FeatureSet features;              // keypoints from detection; descriptors once described
     PaddedFrame padded;               // image kept for describing and the sub-pixel refinement
     std::vector<cv::Mat> lk_pyramid;  // of padded.image, for the refinement (empty without it)
@@ -79,6 +85,7 @@ class DescriptorFrontend {
 
   cv::Ptr<cv::Feature2D> detector_;
   DetectFn detect_;
+  DescribeFn describe_;
   int band_px_;
   DescriptorFrontendConfig config_;
   FrameCache<FeatureFrame> cache_;

@@ -145,13 +145,23 @@ DescriptorFrontend make_orb_frontend(const lvo::sdk::Params& params) {
   const DescriptorFrontendConfig frontend = descriptor_frontend_config(params);
   return rejecting_as_bad_parameter([&] {
     const int detections = frontend.max_features * frontend.detect_oversample;
-    // cv::ORB still describes; detection is OrbDetector's (same keypoints, FAST only where
-    // the mask allows keypoints). One detector per frontend: its buffers are reused.
+    // Detection is OrbDetector's (same keypoints, FAST only where the mask allows keypoints),
+    // and so is the description of the kept ones where it can (cv::ORB's descriptors, on the
+    // pyramid detection built, orientations only for the kept keypoints). One detector per
+    // frontend: its buffers are reused (detect and describe run under the frame cache's lock).
     auto detector = std::make_shared<OrbDetector>(orb, detections);
+    const bool describes = detector->can_describe();
+    DescriptorFrontend::DescribeFn describe;
+    if (describes)
+      describe = [detector](std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) {
+        detector->describe(keypoints, descriptors);
+      };
     return DescriptorFrontend(make_orb(orb, detections), orb_band_px(orb), frontend,
-                              [detector](const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints) {
-                                detector->detect(image, mask, keypoints);
-                              });
+                              [detector, describes](const cv::Mat& image, const cv::Mat& mask,
+                                                    std::vector<cv::KeyPoint>& keypoints) {
+                                detector->detect(image, mask, keypoints, !describes);
+                              },
+                              std::move(describe));
   });
 }
 

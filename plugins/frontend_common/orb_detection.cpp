@@ -104,6 +104,29 @@ float ic_angle(const cv::Mat& img, cv::Point2f pt, int half_k, const std::vector
   return cv::fastAtan2(static_cast<float>(m_01), static_cast<float>(m_10));
 }
 
+// One rotated-BRIEF descriptor (cv::ORB's computeOrbDescriptors, WTA_K 2): 256 comparisons of
+// pattern point pairs rotated by the keypoint's angle, rounded to pixels of the smoothed level.
+// The rotation is done in float exactly as there (products, then difference; no contraction).
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("fp-contract=off")))
+#endif
+void describe_one(const cv::Mat& img, int cx, int cy, float angle_deg, const cv::Point* pattern, uchar* desc) {
+  const float angle = angle_deg * static_cast<float>(CV_PI / 180.f);
+  const float a = std::cos(angle), b = std::sin(angle);  // float, as there (sincosf)
+  const uchar* center = img.ptr<uchar>(cy) + cx;
+  const int step = static_cast<int>(img.step);
+  auto value = [&](const cv::Point& p) {
+    const float x = static_cast<float>(p.x) * a - static_cast<float>(p.y) * b;
+    const float y = static_cast<float>(p.x) * b + static_cast<float>(p.y) * a;
+    return center[cvRound(y) * step + cvRound(x)];
+  };
+  for (int i = 0; i < 32; ++i, pattern += 16) {
+    int val = 0;
+    for (int bit = 0; bit < 8; ++bit) val |= (value(pattern[2 * bit]) < value(pattern[2 * bit + 1])) << bit;
+    desc[i] = static_cast<uchar>(val);
+  }
+}
+
 // Keypoints are independent: with more than one OpenCV thread (lvo bench --threads 2) the
 // work is split over them; the result does not depend on the split.
 template <class F>
@@ -165,9 +188,18 @@ OrbDetector::OrbDetector(const OrbConfig& config, int max_detections)
     umax_[static_cast<size_t>(v)] = v0;
     ++v0;
   }
+  // cv::ORB's test pattern for patch sizes other than 31: 512 points drawn from a fixed seed.
+  if (config_.patch_size_px != 31) {
+    cv::RNG rng(0x34985739);
+    pattern_.resize(512);
+    for (cv::Point& p : pattern_) {
+      p.x = rng.uniform(-half, half + 1);
+      p.y = rng.uniform(-half, half + 1);
+    }
+  }
 }
 
-void OrbDetector::detect(const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints) {
+void OrbDetector::detect(const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints, bool orient) {
   CV_Assert(image.type() == CV_8UC1 && (mask.empty() || (mask.type() == CV_8UC1 && mask.size() == image.size())));
   keypoints.clear();
   if (image.empty()) return;
@@ -231,11 +263,66 @@ void OrbDetector::detect(const cv::Mat& image, const cv::Mat& mask, std::vector<
     });
     cv::KeyPointsFilter::retainBest(level_keypoints_, wanted);
     const float scale = scales[static_cast<size_t>(l)];
-    for_each_keypoint(level_keypoints_, [&](cv::KeyPoint& k) {
-      k.angle = ic_angle(img, k.pt, half_patch, umax_);
-      k.pt *= scale;
-    });
+    if (orient)
+      for_each_keypoint(level_keypoints_, [&](cv::KeyPoint& k) {
+        k.angle = ic_angle(img, k.pt, half_patch, umax_);
+        k.pt *= scale;
+      });
+    else
+      for (cv::KeyPoint& k : level_keypoints_) k.pt *= scale;
     keypoints.insert(keypoints.end(), level_keypoints_.begin(), level_keypoints_.end());
+  }
+  scales_ = std::move(scales);
+}
+
+void OrbDetector::describe(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) {
+  CV_Assert(can_describe() && !levels_.empty() && scales_.size() == levels_.size());
+  // cv::ORB::compute with provided keypoints: the border filter, then the keypoints grouped by
+  // level (stable).
+  cv::KeyPointsFilter::runByImageBorder(keypoints, levels_[0].size(), config_.patch_size_px);
+  if (keypoints.empty()) {
+    descriptors.release();
+    return;
+  }
+  int top = 0;
+  bool sorted = true;
+  for (size_t i = 0; i < keypoints.size(); ++i) {
+    CV_Assert(keypoints[i].octave >= 0 && keypoints[i].octave < static_cast<int>(levels_.size()));
+    if (i > 0 && keypoints[i].octave < keypoints[i - 1].octave) sorted = false;
+    top = std::max(top, keypoints[i].octave);
+  }
+  if (!sorted) {
+    by_level_.clear();
+    for (int l = 0; l <= top; ++l)
+      for (const cv::KeyPoint& k : keypoints)
+        if (k.octave == l) by_level_.push_back(k);
+    keypoints.swap(by_level_);
+  }
+  // The tests compare pixels of each level smoothed by a 7 x 7 Gaussian (sigma 2). cv::ORB smooths
+  // each level inside a larger buffer, its border mirrored (BORDER_REFLECT_101): GaussianBlur of
+  // such a submatrix takes OpenCV's general separable filter, not its bit-exact fixed-point one,
+  // so the level is smoothed the same way here, as a submatrix of a mirrored copy.
+  constexpr int kBlurBorder = 4;  // >= the kernel's radius 3
+  blurred_.resize(levels_.size());
+  for (int l = 0; l <= top; ++l) {
+    cv::Mat& ext = blurred_[static_cast<size_t>(l)];
+    const cv::Mat& level = levels_[static_cast<size_t>(l)];
+    cv::copyMakeBorder(level, ext, kBlurBorder, kBlurBorder, kBlurBorder, kBlurBorder, cv::BORDER_REFLECT_101 | cv::BORDER_ISOLATED);
+    cv::Mat inner = ext(cv::Rect(kBlurBorder, kBlurBorder, level.cols, level.rows));
+    cv::GaussianBlur(inner, inner, cv::Size(7, 7), 2, 2, cv::BORDER_REFLECT_101);
+  }
+  const int half_patch = config_.patch_size_px / 2;
+  descriptors.create(static_cast<int>(keypoints.size()), 32, CV_8U);
+  for (size_t i = 0; i < keypoints.size(); ++i) {
+    cv::KeyPoint& k = keypoints[i];
+    const size_t l = static_cast<size_t>(k.octave);
+    const float inv_scale = 1.f / scales_[l];
+    // Level coordinates as cv::ORB recovers them from the level-0 position.
+    const cv::Point2f level_pt(static_cast<float>(cvRound(k.pt.x * inv_scale)), static_cast<float>(cvRound(k.pt.y * inv_scale)));
+    k.angle = ic_angle(levels_[l], level_pt, half_patch, umax_);
+    describe_one(blurred_[l], cvRound(k.pt.x * inv_scale) + kBlurBorder, cvRound(k.pt.y * inv_scale) + kBlurBorder, k.angle,
+                 pattern_.data(),
+                 descriptors.ptr<uchar>(static_cast<int>(i)));
   }
 }
 

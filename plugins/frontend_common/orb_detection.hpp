@@ -20,7 +20,18 @@ class OrbDetector {
   OrbDetector(const OrbConfig& config, int max_detections);
   /// Keypoints of `image` (CV_8U) with centres where `mask` (CV_8U, same size, may be empty) is
   /// non-zero: identical to make_orb(config, max_detections)->detect(image, keypoints, mask).
-  void detect(const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints);
+  /// With `orient` false the angles are left at -1 (describe() computes them for the keypoints kept).
+  void detect(const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints, bool orient = true);
+
+  /// Whether describe() can replace cv::ORB::compute for this configuration (patch sizes other
+  /// than 31: cv::ORB's random test pattern; 31 uses a learnt table this class does not carry).
+  bool can_describe() const { return !pattern_.empty(); }
+  /// Orientation and descriptors of `keypoints`, a selection of the last detect()'s result (same
+  /// image, pt and octave as it returned them, angles not needed), on the pyramid that call built:
+  /// the same as setting the angles as detect() does and then
+  /// make_orb(config, max_detections)->compute(image, keypoints, descriptors), which drops
+  /// keypoints within the edge threshold of the border and orders them by level (stable).
+  void describe(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors);
 
  private:
   OrbConfig config_;
@@ -28,6 +39,10 @@ class OrbDetector {
   std::vector<int> umax_;                    // half-widths of the circular orientation patch
   std::vector<cv::Mat> levels_, masks_;      // reused pyramid buffers
   std::vector<cv::KeyPoint> level_keypoints_;
+  std::vector<float> scales_;                // of the last detect()
+  std::vector<cv::Mat> blurred_;             // levels smoothed for the descriptor tests (reused)
+  std::vector<cv::Point> pattern_;           // 256 pairs of test points (empty: cv::ORB describes)
+  std::vector<cv::KeyPoint> by_level_;
 };
 
 }  // namespace lvo::image
