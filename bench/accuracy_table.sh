@@ -8,20 +8,25 @@
 #                  lap in the duration, 1240 scans = the 160.6 m block at 1.3 m/s (walking pace)
 #   corridor loop  --scene corridor --trajectory loop --scans $ACC_CORRIDOR_SCANS (910): 117.8 m
 #                  of corridors at 1.3 m/s
+#   hallway walk   --scene hallway --trajectory walk --scans $ACC_HALLWAY_SCANS (400): 40 s from
+#                  standing straight down the hallway (flat in geometry, textured), ~50 m
 # Tables:
 #   1 grid      `lvo compare` of every shipped config (configs/*.yaml that `lvo check` accepts) on the
 #               walk, plus the seed's nine with runner.deskew switched on (temporary YAMLs)
 #   2 ablation  the urban loop: end-point error and drift of klt_ambient with each capability added
 #               alone and together (temporary YAMLs made from the shipped configs with sed), the
 #               shipped klt_ambient_p2plane, combined (+ p2plane) and default
-#   3 corridor  along-corridor (body x) error of geometry_only vs the feature pipelines
+#   3 corridor  along-corridor (body x) error of geometry_only vs the feature pipelines on the ring
+#   4 hallway   the same on the hallway, where geometry cannot observe the axis (issue 8 (c))
 # Environment: ACC_WORK (out/accuracy), ACC_OUT ($ACC_WORK/accuracy_tables.md), ACC_JOBS (2,
 # `lvo compare -j`), ACC_SEED (1), ACC_WALK_SCANS, ACC_LOOP_SCANS, ACC_CORRIDOR_SCANS (a loop
-# with fewer scans is the same lap walked faster), ACC_SKIP=grid,ablation,corridor (leave out),
+# with fewer scans is the same lap walked faster), ACC_HALLWAY_SCANS (<= 540: the walk turns
+# round 70 m in), ACC_SKIP=grid,ablation,corridor,hallway (leave out),
 # ACC_REUSE=1 (keep existing comparisons: only redo the tables).
 # Time on the 2-core machine (2026-12-13, under load from other work): 7.3 min with the
 # simulations cached; simulating them costs ~12 CPU-minutes more (28 min wall at load 6-7).
-# Quick check: ACC_WORK=/tmp/q ACC_WALK_SCANS=15 ACC_LOOP_SCANS=20 ACC_CORRIDOR_SCANS=20 (25 s).
+# Quick check: ACC_WORK=/tmp/q ACC_WALK_SCANS=15 ACC_LOOP_SCANS=20 ACC_CORRIDOR_SCANS=20
+# ACC_HALLWAY_SCANS=20 (35 s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -33,6 +38,7 @@ seed=${ACC_SEED:-1}
 walk_n=${ACC_WALK_SCANS:-200}
 loop_n=${ACC_LOOP_SCANS:-1240}
 corr_n=${ACC_CORRIDOR_SCANS:-910}
+hall_n=${ACC_HALLWAY_SCANS:-400}
 skip=${ACC_SKIP:-}
 mkdir -p "$work"
 start_s=$(date +%s) started=$(date -u '+%Y-%m-%d %H:%M UTC')
@@ -119,6 +125,13 @@ if [[ $skip != *corridor* ]]; then
   for c in geometry_only klt_ambient klt_ambient_p2plane combined default; do [ -f "configs/$c.yaml" ] && cc+=("configs/$c.yaml"); done
   compare "$work/corridor" "$corr" "${cc[@]}"
   sections+=("corridor|$work/corridor|$corr")
+fi
+if [[ $skip != *hallway* ]]; then
+  hall=$(simulate hallway walk "$hall_n")
+  hc=()
+  for c in geometry_only klt_ambient klt_ambient_p2plane combined default; do [ -f "configs/$c.yaml" ] && hc+=("configs/$c.yaml"); done
+  compare "$work/hallway" "$hall" "${hc[@]}"
+  sections+=("hallway|$work/hallway|$hall")
 fi
 
 machine="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores; $(. /etc/os-release && echo "$PRETTY_NAME")"
@@ -228,8 +241,12 @@ for kind, cdir, sim in sections:
                 fmt(num(r, "ms_per_scan"), 1)))
         if rows: out += ["", f"GT path {s['path']:.1f} m, {s['poses']} poses." if s else ""]
     else:
-        out += [f"### Degenerate geometry: the corridor loop ({simname})", "",
-                "Along-corridor error = sum over the steps of E_i's x component (the body x axis is the walking direction): how far the estimate slid along the corridor in total (negative: it moved less than the sensor); max |running sum| = the worst point of the run.", "",
+        title = (f"### Degenerate geometry: the corridor loop ({simname})" if kind == "corridor" else
+                 f"### Degenerate geometry: the hallway walk ({simname})")
+        what = ("" if kind == "corridor" else
+                " The hallway is a straight corridor of constant cross-section (flat walls, floor and ceiling; doors, posters, paint and lamps only in the texture; end walls beyond the maximum range): geometry cannot observe the motion along it.")
+        out += [title, "",
+                "Along-corridor error = sum over the steps of E_i's x component (the body x axis is the walking direction): how far the estimate slid along the corridor in total (negative: it moved less than the sensor); max |running sum| = the worst point of the run." + what, "",
                 "| config | solver, runner | along-corridor error [m] | [% of path] | max abs running [m] | per-step x std [m] | end-point error [m] | ATE [m] | drift [%] | fallbacks | ms/scan |",
                 "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for label in rows:
