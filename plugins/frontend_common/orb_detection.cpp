@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -115,6 +117,33 @@ void describe_one(const cv::Mat& img, int cx, int cy, float angle_deg, const cv:
   const float a = std::cos(angle), b = std::sin(angle);  // float, as there (sincosf)
   const uchar* center = img.ptr<uchar>(cy) + cx;
   const int step = static_cast<int>(img.step);
+#if defined(__SSE2__)
+  // Four points at a time: the same float products and difference per lane, and cvtps2dq rounds
+  // to nearest even as cvRound's cvtss2si does.
+  alignas(16) int ofs[512];
+  const __m128 va = _mm_set1_ps(a), vb = _mm_set1_ps(b);
+  const __m128i vstep = _mm_set1_epi32(step);
+  for (int i = 0; i < 512; i += 4) {
+    const __m128i xy01 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(pattern + i));      // x0 y0 x1 y1
+    const __m128i xy23 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(pattern + i + 2));  // x2 y2 x3 y3
+    const __m128 f01 = _mm_cvtepi32_ps(xy01), f23 = _mm_cvtepi32_ps(xy23);
+    const __m128 px = _mm_shuffle_ps(f01, f23, _MM_SHUFFLE(2, 0, 2, 0));
+    const __m128 py = _mm_shuffle_ps(f01, f23, _MM_SHUFFLE(3, 1, 3, 1));
+    const __m128i ix = _mm_cvtps_epi32(_mm_sub_ps(_mm_mul_ps(px, va), _mm_mul_ps(py, vb)));
+    const __m128i iy = _mm_cvtps_epi32(_mm_add_ps(_mm_mul_ps(px, vb), _mm_mul_ps(py, va)));
+    // iy * step in 32 bits without SSE4.1's mullo: two 32 x 32 -> 64 multiplies.
+    const __m128i even = _mm_mul_epu32(iy, vstep), odd = _mm_mul_epu32(_mm_srli_epi64(iy, 32), vstep);
+    const __m128i prod = _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)),
+                                            _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(ofs + i), _mm_add_epi32(prod, ix));
+  }
+  for (int i = 0; i < 32; ++i) {
+    const int* o = ofs + 16 * i;
+    int val = 0;
+    for (int bit = 0; bit < 8; ++bit) val |= (center[o[2 * bit]] < center[o[2 * bit + 1]]) << bit;
+    desc[i] = static_cast<uchar>(val);
+  }
+#else
   auto value = [&](const cv::Point& p) {
     const float x = static_cast<float>(p.x) * a - static_cast<float>(p.y) * b;
     const float y = static_cast<float>(p.x) * b + static_cast<float>(p.y) * a;
@@ -125,7 +154,159 @@ void describe_one(const cv::Mat& img, int cx, int cy, float angle_deg, const cv:
     for (int bit = 0; bit < 8; ++bit) val |= (value(pattern[2 * bit]) < value(pattern[2 * bit + 1])) << bit;
     desc[i] = static_cast<uchar>(val);
   }
+#endif
 }
+
+// FAST-9 (16-pixel circle) with non-maximum suppression, exactly cv::FAST(img, kps, threshold,
+// true): the same corners, scores and order. cv::FAST tests each pixel, then scores every
+// candidate one at a time; in these textured images there are many, so here the score is
+// computed for 32 pixels of a row at once, for every pixel. A pixel's score is the largest s + 1
+// such that 9 contiguous circle pixels are all darker than centre - s - 1... i.e. with
+// d_k = centre - circle_k: m = max over 9-arcs of max(min d, min -d); cv::FAST's cornerScore is
+// m - 1, and the pixel is a corner iff m > threshold. min d > 0 on the winning arc, so d can be
+// taken saturated to [0, 255] (a byte per pixel; the other sign gives the other polarity).
+constexpr int kCircle[16][2] = {{0, 3},  {1, 3},   {2, 2},   {3, 1},   {3, 0},  {3, -1}, {2, -2}, {1, -3},
+                                {0, -3}, {-1, -3}, {-2, -2}, {-3, -1}, {-3, 0}, {-3, 1}, {-2, 2}, {-1, 3}};
+
+typedef uint8_t u8x32 __attribute__((vector_size(32)));
+
+// Lane-wise min / max (macros: functions passing 32-byte vectors by value trip -Wpsabi).
+#define LVO_VMIN(a, b) ((a) < (b) ? (a) : (b))
+#define LVO_VMAX(a, b) ((a) > (b) ? (a) : (b))
+
+// max over the 16 circular 9-arcs of the arc minimum (doubling: arcs of 2, 4, 8, then 9).
+inline void best_arc(const u8x32* x, u8x32* best) {
+  u8x32 m2[16], m4[16];
+  for (int k = 0; k < 16; ++k) m2[k] = LVO_VMIN(x[k], x[(k + 1) & 15]);
+  for (int k = 0; k < 16; ++k) m4[k] = LVO_VMIN(m2[k], m2[(k + 2) & 15]);
+  u8x32 b = {};
+  for (int k = 0; k < 16; ++k) {
+    const u8x32 m8 = LVO_VMIN(m4[k], m4[(k + 4) & 15]);
+    const u8x32 m9 = LVO_VMIN(m8, x[(k + 8) & 15]);
+    b = LVO_VMAX(b, m9);
+  }
+  *best = b;
+}
+
+// Scores (0 = no corner) of pixels [x_begin, x_end) of a row (at least 32 of them, 3 inside it).
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void fast_scores_row(const uint8_t* row, std::ptrdiff_t step, int x_begin, int x_end, int threshold, uint8_t* out) {
+  u8x32 t;
+  for (int i = 0; i < 32; ++i) t[i] = static_cast<uint8_t>(threshold);
+  std::ptrdiff_t offset[16];
+  for (int k = 0; k < 16; ++k) offset[k] = kCircle[k][0] + kCircle[k][1] * step;
+  for (int x = x_begin; x < x_end; x += 32) {
+    const int x0 = std::min(x, x_end - 32);  // the last block overlaps the one before
+    const uint8_t* p = row + x0;
+    u8x32 c;
+    std::memcpy(&c, p, 32);
+    u8x32 q[4];
+    for (int k = 0; k < 4; ++k) std::memcpy(&q[k], p + offset[4 * k], 32);
+    // A 9-arc holds two neighbouring compass points (0, 4, 8, 12): no lane passing that is no corner.
+    u8x32 any = {};
+    for (int k = 0; k < 4; ++k) {
+      const u8x32 a = q[k], b = q[(k + 1) & 3];
+      const u8x32 hi_a = LVO_VMAX(c, a), hi_b = LVO_VMAX(c, b);
+      const u8x32 da = hi_a - a, db = hi_b - b, ba = hi_a - c, bb = hi_b - c;
+      const u8x32 dark = LVO_VMIN(da, db), bright = LVO_VMIN(ba, bb);
+      const u8x32 both = LVO_VMAX(dark, bright);
+      any = LVO_VMAX(any, both);
+    }
+    u8x32 result = {};
+    const u8x32 above = LVO_VMAX(any, t);
+    const u8x32 pass = above - t;  // > 0 where a lane passes
+    uint64_t lanes[4];
+    std::memcpy(lanes, &pass, 32);
+    if ((lanes[0] | lanes[1] | lanes[2] | lanes[3]) != 0) {
+      u8x32 dark[16], bright[16];
+      for (int k = 0; k < 16; ++k) {
+        u8x32 v;
+        std::memcpy(&v, p + offset[k], 32);
+        const u8x32 hi = LVO_VMAX(c, v);
+        dark[k] = hi - v;    // centre - circle, saturated
+        bright[k] = hi - c;  // circle - centre, saturated
+      }
+      u8x32 best_dark, best_bright;
+      best_arc(dark, &best_dark);
+      best_arc(bright, &best_bright);
+      const u8x32 m = LVO_VMAX(best_dark, best_bright);
+      result = (m > t) ? m - 1 : result;
+    }
+    std::memcpy(out + x0, &result, 32);
+  }
+}
+
+#undef LVO_VMIN
+#undef LVO_VMAX
+
+uint8_t fast_score_scalar(const uint8_t* p, const std::ptrdiff_t* offset, int threshold) {
+  int d[16], b[16];
+  for (int k = 0; k < 16; ++k) {
+    const int v = p[offset[k]];
+    d[k] = std::max(p[0] - v, 0);
+    b[k] = std::max(v - p[0], 0);
+  }
+  int m = 0;
+  for (int k = 0; k < 16; ++k) {
+    int md = 255, mb = 255;
+    for (int j = 0; j < 9; ++j) {
+      md = std::min(md, d[(k + j) & 15]);
+      mb = std::min(mb, b[(k + j) & 15]);
+    }
+    m = std::max({m, md, mb});
+  }
+  return m > threshold ? static_cast<uint8_t>(m - 1) : 0;
+}
+
+}  // namespace
+
+void fast_corners(const cv::Mat& img, int threshold, std::vector<cv::KeyPoint>& keypoints) {
+  CV_Assert(img.type() == CV_8UC1);
+  keypoints.clear();
+  threshold = std::clamp(threshold, 0, 255);
+  const int rows = img.rows, cols = img.cols;
+  if (rows < 7 || cols < 7) return;
+  thread_local std::vector<uint8_t> scores;
+  scores.assign(static_cast<size_t>(rows) * static_cast<size_t>(cols), 0);
+  const std::ptrdiff_t step = static_cast<std::ptrdiff_t>(img.step);
+  std::ptrdiff_t offset[16];
+  for (int k = 0; k < 16; ++k) offset[k] = kCircle[k][0] + kCircle[k][1] * step;
+  for (int y = 3; y < rows - 3; ++y) {
+    uint8_t* out = scores.data() + static_cast<size_t>(y) * static_cast<size_t>(cols);
+    const uint8_t* row = img.ptr<uint8_t>(y);
+    if (cols - 6 >= 32) {
+      fast_scores_row(row, step, 3, cols - 3, threshold, out);
+    } else {
+      for (int x = 3; x < cols - 3; ++x) out[x] = fast_score_scalar(row + x, offset, threshold);
+    }
+  }
+  // Non-maximum suppression over 3 x 3 (strictly greater than all eight neighbours; pixels that
+  // are no corner score 0), corners reported row by row.
+  for (int y = 3; y < rows - 3; ++y) {
+    const uint8_t* s = scores.data() + static_cast<size_t>(y) * static_cast<size_t>(cols);
+    const uint8_t* above = s - cols;
+    const uint8_t* below = s + cols;
+    for (int x = 3; x < cols - 3; ++x) {
+      if (x + 8 <= cols - 3) {
+        uint64_t word;
+        std::memcpy(&word, s + x, 8);
+        if (word == 0) {
+          x += 7;
+          continue;
+        }
+      }
+      const uint8_t v = s[x];
+      if (v == 0) continue;
+      if (v > s[x - 1] && v > s[x + 1] && v > above[x - 1] && v > above[x] && v > above[x + 1] && v > below[x - 1] &&
+          v > below[x] && v > below[x + 1])
+        keypoints.emplace_back(static_cast<float>(x), static_cast<float>(y), 7.f, -1.f, static_cast<float>(v));
+    }
+  }
+}
+
+namespace {
 
 // Keypoints are independent: with more than one OpenCV thread (lvo bench --threads 2) the
 // work is split over them; the result does not depend on the split.
@@ -150,7 +331,7 @@ void fast_in_bands(const cv::Mat& img, const cv::Rect& roi, int threshold, std::
     const int top = std::max(roi.y, y_begin - kFastSupport), bottom = std::min(roi.y + roi.height, y_end + kFastSupport);
     kps.clear();
     if (bottom - top < 2 * 3 + 1) return;
-    cv::FAST(img(cv::Rect(roi.x, top, roi.width, bottom - top)), kps, threshold, true);
+    fast_corners(img(cv::Rect(roi.x, top, roi.width, bottom - top)), threshold, kps);
     std::vector<cv::KeyPoint> kept;
     kept.reserve(kps.size());
     for (cv::KeyPoint& k : kps) {

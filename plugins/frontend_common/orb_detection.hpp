@@ -14,6 +14,10 @@
 
 namespace lvo::image {
 
+/// cv::FAST(image, keypoints, threshold, true) (FAST-9 on the 16-pixel circle, non-maximum
+/// suppression): the same keypoints (position, score, size 7, order), computed with SIMD scores.
+void fast_corners(const cv::Mat& image, int threshold, std::vector<cv::KeyPoint>& keypoints);
+
 class OrbDetector {
  public:
   /// The parameters make_orb gives cv::ORB (edgeThreshold = patchSize, as there).

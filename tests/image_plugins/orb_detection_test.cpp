@@ -140,3 +140,45 @@ INSTANTIATE_TEST_SUITE_P(Configs, OrbDetection,
                                            Case{OrbConfig{7, 1, 1.2, 9}, 3000, 0.0}));
 
 }  // namespace
+
+namespace {
+
+void expect_same_fast(const cv::Mat& img, int threshold, const std::string& what) {
+  std::vector<cv::KeyPoint> want, got;
+  cv::FAST(img, want, threshold, true);
+  lvo::image::fast_corners(img, threshold, got);
+  ASSERT_EQ(got.size(), want.size()) << what;
+  for (size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].pt, want[i].pt) << what << " " << i;
+    ASSERT_EQ(got[i].response, want[i].response) << what << " " << i;
+    ASSERT_EQ(got[i].size, want[i].size) << what << " " << i;
+    ASSERT_EQ(got[i].angle, want[i].angle) << what << " " << i;
+    ASSERT_EQ(got[i].octave, want[i].octave) << what << " " << i;
+  }
+}
+
+// fast_corners is cv::FAST with non-maximum suppression: scene images, noise (many corners, ties
+// between neighbours, extreme contrasts), a submatrix, sizes around the SIMD block of 32.
+TEST(FastCorners, SameKeypointsAsCvFast) {
+  lvo::test::SyntheticScene scene({1024, 128, 5.0, 21});
+  const cv::Mat scene_img = lvo::test::make_frame(1, scene.render(0.3, 0.2, 2.0, 5)).image;
+  cv::Mat noise(97, 301, CV_8UC1), coarse(64, 200, CV_8UC1), binary;
+  cv::RNG rng(5);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  rng.fill(coarse, cv::RNG::UNIFORM, 0, 8);
+  coarse *= 32;
+  cv::threshold(noise, binary, 127, 255, cv::THRESH_BINARY);
+  for (int t : {1, 5, 10, 20, 40, 100, 254}) {
+    const std::string at = " threshold " + std::to_string(t);
+    expect_same_fast(scene_img, t, "scene" + at);
+    expect_same_fast(scene_img(cv::Rect(13, 5, 700, 101)), t, "scene roi" + at);
+    expect_same_fast(noise, t, "noise" + at);
+    expect_same_fast(coarse, t, "coarse" + at);
+    expect_same_fast(binary, t, "binary" + at);
+    for (int w : {7, 20, 37, 38, 39, 70})
+      expect_same_fast(noise(cv::Rect(0, 0, w, 40)), t, "noise width " + std::to_string(w) + at);
+  }
+  expect_same_fast(noise(cv::Rect(0, 0, 50, 6)), 10, "too few rows");
+}
+
+}  // namespace
