@@ -121,6 +121,9 @@ struct Pipeline::Impl {
   SweepVelocity velocity_ref_applied;                // what scan_ref's xyz were deskewed with
   std::optional<SweepVelocity> velocity_ref_anchor;  // step motion from the reference to the scan after it
   SweepVelocity velocity_cur_applied;                // what this step's scan was deskewed with
+  // A scan whose own sweep velocity was never estimated (the first one, or after a failed step)
+  // keeps its raw copy: as the reference it is deskewed once the step gives that velocity.
+  std::shared_ptr<const LidarScan> scan_last_raw, scan_ref_raw;
   std::optional<SweepVelocity> sweep_correction;     // the solver's continuous-time estimate, this step
   uint64_t next_frame_id = 1;  // only project() touches it
   std::mutex spare_mutex;      // project() and step() may run on different threads
@@ -347,6 +350,88 @@ struct Pipeline::Impl {
            static_cast<int>(r.num_inliers) < rc.keyframe_min_inliers;
   }
 
+  /// Runs the graph's nodes on (ref, cur) and accepts the output pose into r. With
+  /// `frontends` false the frontends' matches of this scan are reused (they do not depend on xyz).
+  void run_nodes(const LidarScan& ref, const LidarScan& scan, const lvo_motion_hint& hint, StepResult& r, bool frontends) {
+    for (NodeState& s : nodes) {
+      try {
+        switch (s.config->kind) {
+          case NodeKind::Projector: break;
+          case NodeKind::Frontend: {
+          if (!frontends) break;
+            NodeState& image_node = state(s.config->inputs.at("image").front());
+            if (image_node.produced && image_node.frame_prev.valid()) run_frontend(s, image_node, hint, ref, scan, r);
+            break;
+          }
+          case NodeKind::Lift:
+            if (!produced_inputs(s).empty()) run_lift(s, ref, scan, r);
+            break;
+          case NodeKind::Rejector:
+            if (!produced_inputs(s).empty()) run_rejector(s, hint, r);
+            break;
+          case NodeKind::Solver: {
+            NodeState& rej = state(s.config->inputs.at("inliers").front());
+            if (rej.produced) run_solver(s, rej, hint, ref, scan, r);
+            break;
+          }
+        }
+      } catch (const StepFailure& e) {
+        if (r.failure.empty()) r.failure = e.what();
+      }
+    }
+    NodeState& out = state(config.output_node);
+    try {
+      if (out.produced) accept_pose(out, r);
+    } catch (const StepFailure& e) {
+      r.failure = e.what();
+    }
+  }
+
+  /// The reference still has the motion distortion of its sweep when no estimate of its
+  /// sweep velocity existed (the first scan, or the scan after a failed step): a hand-held
+  /// sensor pitches up to a degree within one sweep, and the step comes out that wrong. The
+  /// reference's sweep spans the time to this scan, so the step just solved gives its velocity:
+  /// both scans are deskewed with it and the step is solved again (the frontends' matches are
+  /// kept). Costs one more solve, on such steps only. Returns the scan now current.
+  std::shared_ptr<const LidarScan> redo_with_reference_deskewed(bool consecutive, double dt_s,
+                                                                const std::shared_ptr<const LidarScan>& raw,
+                                                                std::shared_ptr<const LidarScan> cur,
+                                                                const lvo_motion_hint& hint, StepResult& r) {
+    if (!r.ok || !consecutive || !config.runner.deskew || !scan_ref_raw || !(dt_s > 0.0)) return cur;
+    if (!can_deskew(*scan_ref_raw) || !can_deskew(*raw)) return cur;
+    const SweepVelocity v_ref = velocity_of_step(r.T_prev_cur, dt_s);  // T_ref_cur: the reference is the last scan
+    StepResult redo = r;
+    redo.deskewed = false;
+    const std::shared_ptr<const LidarScan> ref = deskewed(scan_ref_raw, v_ref, redo);
+    std::shared_ptr<const LidarScan> cur_redo = cur;
+    SweepVelocity v_cur = velocity_cur_applied;
+    if (!r.deskewed) {  // no guess for this scan either: the same velocity
+      cur_redo = deskewed(raw, v_ref, redo);
+      v_cur = v_ref;
+    }
+    redo.deskewed = true;
+    redo.ok = false;
+    redo.failure.clear();
+    redo.num_lifted = 0;
+    for (NodeState& s : nodes)
+      if (!s.projector && !s.frontend) s.produced = false;
+    const SweepVelocity keep_ref = velocity_ref_applied, keep_cur = velocity_cur_applied;
+    const std::optional<SweepVelocity> keep_correction = sweep_correction;
+    velocity_ref_applied = v_ref;
+    velocity_cur_applied = v_cur;
+    run_nodes(*ref, *cur_redo, hint, redo, false);
+    if (!redo.ok) {  // keep the first solution (and say why the second failed in the log)
+      velocity_ref_applied = keep_ref;
+      velocity_cur_applied = keep_cur;
+      sweep_correction = keep_correction;
+      r.times = redo.times;
+      return cur;
+    }
+    r = redo;
+    scan_ref = ref;
+    return cur_redo;
+  }
+
   StepResult step(ProjectedScan projected, const std::optional<Eigen::Matrix4d>& prediction) {
     const auto t_start = Clock::now();
     ProjectedScan::Data& in = *projected.data_;
@@ -358,6 +443,7 @@ struct Pipeline::Impl {
     const bool consecutive = last_becomes_reference && scan_last;  // the reference is the previous scan
     if (consecutive) {
       scan_ref = scan_last;
+      scan_ref_raw = scan_last_raw;
       velocity_ref_applied = velocity_last_applied;
       velocity_ref_anchor.reset();
       T_ref_last = Eigen::Matrix4d::Identity();
@@ -369,10 +455,9 @@ struct Pipeline::Impl {
     // sweep is what distorts it); before any estimate, the constant-velocity prediction.
     std::optional<SweepVelocity> velocity_guess = velocity_last;
     if (!velocity_guess && prediction && dt_s > 0.0) velocity_guess = velocity_of_step(*prediction, dt_s);
-    const std::shared_ptr<const LidarScan> cur = deskewed(in.scan, velocity_guess, r);
+    std::shared_ptr<const LidarScan> cur = deskewed(in.scan, velocity_guess, r);
     velocity_cur_applied = r.deskewed ? *velocity_guess : SweepVelocity{};
     sweep_correction.reset();
-    const LidarScan& scan = *cur;
 
     // Stages see the motion from the reference to this scan.
     lvo_motion_hint hint{};
@@ -397,38 +482,8 @@ struct Pipeline::Impl {
 
     Eigen::Matrix4d T_ref_cur = Eigen::Matrix4d::Identity();
     if (r.has_step) {
-      const LidarScan& ref = *scan_ref;
-      for (NodeState& s : nodes) {
-        try {
-          switch (s.config->kind) {
-            case NodeKind::Projector: break;
-            case NodeKind::Frontend: {
-              NodeState& image_node = state(s.config->inputs.at("image").front());
-              if (image_node.produced && image_node.frame_prev.valid()) run_frontend(s, image_node, hint, ref, scan, r);
-              break;
-            }
-            case NodeKind::Lift:
-              if (!produced_inputs(s).empty()) run_lift(s, ref, scan, r);
-              break;
-            case NodeKind::Rejector:
-              if (!produced_inputs(s).empty()) run_rejector(s, hint, r);
-              break;
-            case NodeKind::Solver: {
-              NodeState& rej = state(s.config->inputs.at("inliers").front());
-              if (rej.produced) run_solver(s, rej, hint, ref, scan, r);
-              break;
-            }
-          }
-        } catch (const StepFailure& e) {
-          if (r.failure.empty()) r.failure = e.what();
-        }
-      }
-      NodeState& out = state(config.output_node);
-      try {
-        if (out.produced) accept_pose(out, r);
-      } catch (const StepFailure& e) {
-        r.failure = e.what();
-      }
+      run_nodes(*scan_ref, *cur, hint, r, true);
+      cur = redo_with_reference_deskewed(consecutive, dt_s, in.scan, cur, hint, r);
       if (!r.ok && r.failure.empty()) r.failure = "the output node '" + config.output_node + "' produced no pose";
       if (r.ok) {
         T_ref_cur = r.T_prev_cur;
@@ -458,10 +513,12 @@ struct Pipeline::Impl {
       velocity_last = velocity_cur_applied;
     }
     scan_last = cur;
+    scan_last_raw = in.scan;
     velocity_last_applied = velocity_cur_applied;
     if (last_becomes_reference && r.ok && r.deskewed) {
       scan_last = deskewed(in.scan, velocity_last, r);  // the estimate beats the guess it was deskewed with
       velocity_last_applied = *velocity_last;
+      scan_last_raw.reset();  // its sweep velocity is estimated
     }
     T_ref_last = T_ref_cur;
     r.new_keyframe = last_becomes_reference;
@@ -506,6 +563,8 @@ const LidarScan* Pipeline::last_scan() const { return impl_->scan_last.get(); }
 void Pipeline::reset() {
   impl_->scan_ref.reset();
   impl_->scan_last.reset();
+  impl_->scan_last_raw.reset();
+  impl_->scan_ref_raw.reset();
   impl_->T_ref_last = Eigen::Matrix4d::Identity();
   impl_->last_becomes_reference = true;
   impl_->velocity_last.reset();
