@@ -238,6 +238,33 @@ void fast_scores_row(const uint8_t* row, std::ptrdiff_t step, int x_begin, int x
   }
 }
 
+// Local maxima (strictly above all eight neighbours) among pixels [x_begin, x_end) of a score
+// row (at least 32 of them, 1 inside the row and rows above and below): 0xff in `out`, else 0.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void fast_maxima_row(const uint8_t* s, std::ptrdiff_t stride, int x_begin, int x_end, uint8_t* out) {
+  for (int x = x_begin; x < x_end; x += 32) {
+    const int x0 = std::min(x, x_end - 32);
+    const uint8_t* p = s + x0;
+    u8x32 v, n, m;
+    std::memcpy(&v, p, 32);
+    std::memcpy(&m, p - 1, 32);
+    std::memcpy(&n, p + 1, 32);
+    m = LVO_VMAX(m, n);
+    for (const std::ptrdiff_t r : {-stride, stride}) {
+      std::memcpy(&n, p + r - 1, 32);
+      m = LVO_VMAX(m, n);
+      std::memcpy(&n, p + r, 32);
+      m = LVO_VMAX(m, n);
+      std::memcpy(&n, p + r + 1, 32);
+      m = LVO_VMAX(m, n);
+    }
+    const u8x32 is_max = v > m;  // 0 scores (no corner) are never above their neighbours
+    std::memcpy(out + x0, &is_max, 32);
+  }
+}
+
 #undef LVO_VMIN
 #undef LVO_VMAX
 
@@ -268,15 +295,24 @@ void fast_corners(const cv::Mat& img, int threshold, std::vector<cv::KeyPoint>& 
   threshold = std::clamp(threshold, 0, 255);
   const int rows = img.rows, cols = img.cols;
   if (rows < 7 || cols < 7) return;
-  thread_local std::vector<uint8_t> scores;
-  scores.assign(static_cast<size_t>(rows) * static_cast<size_t>(cols), 0);
+  // Scores of rows [3, rows - 3) and columns [3, cols - 3), 0 around them (cv::FAST scores no
+  // pixel nearer the border, nor the row rows - 3 it only reads as a neighbour).
+  thread_local std::vector<uint8_t> scores, maxima;
+  const size_t n = static_cast<size_t>(rows) * static_cast<size_t>(cols);
+  if (scores.size() < n) scores.resize(n);
+  if (maxima.size() < static_cast<size_t>(cols)) maxima.resize(static_cast<size_t>(cols));
+  std::memset(scores.data(), 0, 3 * static_cast<size_t>(cols));
+  std::memset(scores.data() + static_cast<size_t>(rows - 3) * static_cast<size_t>(cols), 0, 3 * static_cast<size_t>(cols));
   const std::ptrdiff_t step = static_cast<std::ptrdiff_t>(img.step);
   std::ptrdiff_t offset[16];
   for (int k = 0; k < 16; ++k) offset[k] = kCircle[k][0] + kCircle[k][1] * step;
+  const bool simd = cols - 6 >= 32;
   for (int y = 3; y < rows - 3; ++y) {
     uint8_t* out = scores.data() + static_cast<size_t>(y) * static_cast<size_t>(cols);
+    std::memset(out, 0, 3);
+    std::memset(out + cols - 3, 0, 3);
     const uint8_t* row = img.ptr<uint8_t>(y);
-    if (cols - 6 >= 32) {
+    if (simd) {
       fast_scores_row(row, step, 3, cols - 3, threshold, out);
     } else {
       for (int x = 3; x < cols - 3; ++x) out[x] = fast_score_scalar(row + x, offset, threshold);
@@ -286,17 +322,27 @@ void fast_corners(const cv::Mat& img, int threshold, std::vector<cv::KeyPoint>& 
   // are no corner score 0), corners reported row by row.
   for (int y = 3; y < rows - 3; ++y) {
     const uint8_t* s = scores.data() + static_cast<size_t>(y) * static_cast<size_t>(cols);
+    if (simd) {
+      fast_maxima_row(s, cols, 3, cols - 3, maxima.data());
+      int x = 3;
+      for (; x + 8 <= cols - 3; x += 8) {
+        uint64_t word;
+        std::memcpy(&word, maxima.data() + x, 8);
+        while (word != 0) {
+          const int lane = __builtin_ctzll(word) / 8;
+          word &= ~(uint64_t{0xff} << (8 * lane));
+          keypoints.emplace_back(static_cast<float>(x + lane), static_cast<float>(y), 7.f, -1.f,
+                                 static_cast<float>(s[x + lane]));
+        }
+      }
+      for (; x < cols - 3; ++x)
+        if (maxima[static_cast<size_t>(x)])
+          keypoints.emplace_back(static_cast<float>(x), static_cast<float>(y), 7.f, -1.f, static_cast<float>(s[x]));
+      continue;
+    }
     const uint8_t* above = s - cols;
     const uint8_t* below = s + cols;
     for (int x = 3; x < cols - 3; ++x) {
-      if (x + 8 <= cols - 3) {
-        uint64_t word;
-        std::memcpy(&word, s + x, 8);
-        if (word == 0) {
-          x += 7;
-          continue;
-        }
-      }
       const uint8_t v = s[x];
       if (v == 0) continue;
       if (v > s[x - 1] && v > s[x + 1] && v > above[x - 1] && v > above[x] && v > above[x + 1] && v > below[x - 1] &&
