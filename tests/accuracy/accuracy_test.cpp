@@ -236,3 +236,21 @@ TEST_P(Hallway, GeometryAloneSlidesAlongTheAxisImageFeaturesDoNot) {
 INSTANTIATE_TEST_SUITE_P(Configs, Hallway, ::testing::ValuesIn(corridor_configs()), test_name);
 
 }  // namespace
+
+namespace {
+
+// The first scan has no estimate of its own sweep velocity: before the host deskewed it with the
+// first step's motion and solved that step again, the first step of the default pipeline was off
+// by 0.51 deg on the 100-scan walk (the hand-held sensor pitches within the sweep) while the
+// others were below 0.15 deg (0.507 deg on the 40-scan walk). After the fix: 0.076 deg.
+TEST(FirstStep, DefaultFirstStepIsAsGoodAsTheOthers) {
+  const RunResult r = run_config(lvo::test::source_dir() / "configs" / "default.yaml", sequence("urban", "walk", kWalkScans));
+  ASSERT_TRUE(r.ok);
+  ASSERT_FALSE(r.e.step.components.empty());
+  const auto& c = r.e.step.components.front();
+  const double first_deg = std::sqrt(c[3] * c[3] + c[4] * c[4] + c[5] * c[5]);
+  std::printf("default: first step rotation error %.3f deg (step RMSE %.3f deg)\n", first_deg, r.e.step.r_rmse_deg);
+  EXPECT_LT(first_deg, 0.2) << "the first step should be solved against a deskewed first scan";
+}
+
+}  // namespace
