@@ -57,10 +57,11 @@ void build_lk_pyramid(const cv::Mat& image, std::vector<cv::Mat>& pyramid) {
 }  // namespace
 
 DescriptorFrontend::DescriptorFrontend(cv::Ptr<cv::Feature2D> detector, int band_px,
-                                       const DescriptorFrontendConfig& config, DetectFn detect, DescribeFn describe)
-    : detector_(std::move(detector)), detect_(std::move(detect)), describe_(std::move(describe)), band_px_(band_px),
+                                       const DescriptorFrontendConfig& config, DetectFn detect, PyramidDescriber describer)
+    : detector_(std::move(detector)), detect_(std::move(detect)), describer_(std::move(describer)), band_px_(band_px),
       config_(config) {
-  if (describe_ && !detect_) throw std::invalid_argument("descriptor frontend: a DescribeFn needs its DetectFn");
+  if (static_cast<bool>(describer_.take) != static_cast<bool>(describer_.describe) || (describer_.take && !detect_))
+    throw std::invalid_argument("descriptor frontend: a PyramidDescriber needs both functions and a DetectFn");
   if (!detector_) throw std::invalid_argument("descriptor frontend: no detector");
   if (config_.max_features < 1 || config_.bucket_cell_px < 1 || config_.mask_erosion_px < 0 ||
       config_.detect_oversample < 1)
@@ -127,10 +128,12 @@ DescriptorFrontend::FeatureFrame DescriptorFrontend::detect(const FrameImage& fr
 
   // 1. Detect on the padded image, centres restricted to usable pixels of the original area.
   std::vector<cv::KeyPoint> detected;
-  if (detect_)
+  if (detect_) {
     detect_(padded.image, padded.pick_mask, detected);
-  else
+    if (describer_.take) out.detector_pyramid = describer_.take();
+  } else {
     detector_->detect(padded.image, detected, padded.pick_mask);
+  }
   // 2. Spread: round-robin over grid cells (in original coordinates). Detectors that refine
   //    positions (BRISK) may have moved a point off the pixel the mask allowed.
   for (cv::KeyPoint& k : detected) k.pt = padded.to_original(k.pt);
@@ -138,15 +141,6 @@ DescriptorFrontend::FeatureFrame DescriptorFrontend::detect(const FrameImage& fr
   for (int i : bucket_select(detected, frame.image.size(), config_.bucket_cell_px, config_.max_features))
     out.features.keypoints.push_back(detected[static_cast<size_t>(i)]);
   out.padded.pick_mask.release();  // detection only; the entry may stay cached for many calls
-  // 3. With a DescribeFn (the detector still holds this image's pyramid), describe the kept
-  //    keypoints now, as describe() would (padded coordinates; may drop or reorder them).
-  if (describe_) {
-    std::vector<cv::KeyPoint>& kept = out.features.keypoints;
-    for (cv::KeyPoint& k : kept) k.pt = padded.to_padded(k.pt);
-    describe_(kept, out.features.descriptors);
-    for (cv::KeyPoint& k : kept) k.pt = padded.to_original(k.pt);
-    out.has_descriptors = true;
-  }
   return out;
 }
 
@@ -158,14 +152,15 @@ DescriptorFrontend::FeatureFrame DescriptorFrontend::describe(const FeatureFrame
   if (out.padded.image.empty()) return out;
   // 3. Describe on the padded image, so patches at the seam see the other side of it. The
   //    describer may drop keypoints (too close to the border for its patch).
-  if (!detected.has_descriptors) {
-    std::vector<cv::KeyPoint> kept = detected.features.keypoints;
-    for (cv::KeyPoint& k : kept) k.pt = out.padded.to_padded(k.pt);
+  std::vector<cv::KeyPoint> kept = detected.features.keypoints;
+  for (cv::KeyPoint& k : kept) k.pt = out.padded.to_padded(k.pt);
+  if (!out.detector_pyramid.empty())
+    describer_.describe(out.detector_pyramid, kept, out.features.descriptors);
+  else
     detector_->compute(out.padded.image, kept, out.features.descriptors);
-    for (cv::KeyPoint& k : kept) k.pt = out.padded.to_original(k.pt);
-    out.features.keypoints = std::move(kept);
-    out.has_descriptors = true;
-  }
+  out.detector_pyramid.clear();  // described: the levels are not needed any more
+  for (cv::KeyPoint& k : kept) k.pt = out.padded.to_original(k.pt);
+  out.features.keypoints = std::move(kept);
   if (config_.subpixel) build_lk_pyramid(out.padded.image, out.lk_pyramid);
   return out;
 }

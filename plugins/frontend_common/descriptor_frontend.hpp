@@ -31,16 +31,22 @@ class DescriptorFrontend {
  public:
   /// Keypoint detection on (padded image, pick mask), replacing detector->detect (same result, faster).
   using DetectFn = std::function<void(const cv::Mat& image, const cv::Mat& mask, std::vector<cv::KeyPoint>& keypoints)>;
-  /// Descriptors of the keypoints kept from the DetectFn call just before (same image, padded
-  /// coordinates), replacing detector->compute (same result); may drop and reorder keypoints as
-  /// compute does.
-  using DescribeFn = std::function<void(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors)>;
+  /// A description that reuses what detection built: `take` is called right after the DetectFn
+  /// and returns its pyramid (kept with the frame); `describe` later computes the descriptors of
+  /// the keypoints kept from that detection (padded coordinates) on it, replacing
+  /// detector->compute with the same result (it may drop and reorder keypoints as compute does).
+  struct PyramidDescriber {
+    std::function<std::vector<cv::Mat>()> take;
+    std::function<void(const std::vector<cv::Mat>& pyramid, std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors)>
+        describe;
+  };
 
   /// `band_px`: wrap/mirror band the detector needs (see feature_detectors.hpp). `detect`, if
-  /// given, finds the keypoints; `detector` still describes them, unless `describe` is given:
-  /// then detection describes the kept keypoints at once (in prepare() on a pipelined host).
+  /// given, finds the keypoints; `detector` still describes them, unless `describer` is given.
+  /// Either way describing happens in match(), detection in prepare() (on a pipelined host the
+  /// two threads then take about as long).
   DescriptorFrontend(cv::Ptr<cv::Feature2D> detector, int band_px, const DescriptorFrontendConfig& config,
-                     DetectFn detect = {}, DescribeFn describe = {});
+                     DetectFn detect = {}, PyramidDescriber describer = {});
 
   /// Correspondences prev -> cur, valid until the next call. With a prediction (and
   /// matching.search_radius_px > 0) each prev feature is compared with the cur features near
@@ -72,7 +78,7 @@ class DescriptorFrontend {
     uint64_t id = 0;
     int width = 0, height = 0;
     bool described = false;           // descriptors (and the pyramid) computed
-    bool has_descriptors = false;     // descriptors computed (by detection, with a DescribeFn)
+    std::vector<cv::Mat> detector_pyramid;  // from the PyramidDescriber until described
     FeatureSet features;              // keypoints from detection; descriptors once described
     PaddedFrame padded;               // image kept for describing and the sub-pixel refinement
     std::vector<cv::Mat> lk_pyramid;  // of padded.image, for the refinement (empty without it)
@@ -85,7 +91,7 @@ class DescriptorFrontend {
 
   cv::Ptr<cv::Feature2D> detector_;
   DetectFn detect_;
-  DescribeFn describe_;
+  PyramidDescriber describer_;
   int band_px_;
   DescriptorFrontendConfig config_;
   FrameCache<FeatureFrame> cache_;

@@ -148,20 +148,21 @@ DescriptorFrontend make_orb_frontend(const lvo::sdk::Params& params) {
     // Detection is OrbDetector's (same keypoints, FAST only where the mask allows keypoints),
     // and so is the description of the kept ones where it can (cv::ORB's descriptors, on the
     // pyramid detection built, orientations only for the kept keypoints). One detector per
-    // frontend: its buffers are reused (detect and describe run under the frame cache's lock).
+    // frontend: detection runs under the frame cache's lock, description on match()'s thread.
     auto detector = std::make_shared<OrbDetector>(orb, detections);
     const bool describes = detector->can_describe();
-    DescriptorFrontend::DescribeFn describe;
-    if (describes)
-      describe = [detector](std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) {
-        detector->describe(keypoints, descriptors);
-      };
+    DescriptorFrontend::PyramidDescriber describer;
+    if (describes) {
+      describer.take = [detector] { return detector->take_pyramid(); };
+      describer.describe = [detector](const std::vector<cv::Mat>& pyramid, std::vector<cv::KeyPoint>& keypoints,
+                                      cv::Mat& descriptors) { detector->describe(pyramid, keypoints, descriptors); };
+    }
     return DescriptorFrontend(make_orb(orb, detections), orb_band_px(orb), frontend,
                               [detector, describes](const cv::Mat& image, const cv::Mat& mask,
                                                     std::vector<cv::KeyPoint>& keypoints) {
                                 detector->detect(image, mask, keypoints, !describes);
                               },
-                              std::move(describe));
+                              std::move(describer));
   });
 }
 

@@ -415,6 +415,9 @@ OrbDetector::OrbDetector(const OrbConfig& config, int max_detections)
     umax_[static_cast<size_t>(v)] = v0;
     ++v0;
   }
+  scales_.resize(static_cast<size_t>(std::max(1, config_.n_levels)));
+  for (size_t l = 0; l < scales_.size(); ++l)
+    scales_[l] = static_cast<float>(std::pow(static_cast<double>(static_cast<float>(config_.scale_factor)), static_cast<double>(l)));
   // cv::ORB's test pattern for patch sizes other than 31: 512 points drawn from a fixed seed.
   if (config_.patch_size_px != 31) {
     cv::RNG rng(0x34985739);
@@ -499,14 +502,13 @@ void OrbDetector::detect(const cv::Mat& image, const cv::Mat& mask, std::vector<
       for (cv::KeyPoint& k : level_keypoints_) k.pt *= scale;
     keypoints.insert(keypoints.end(), level_keypoints_.begin(), level_keypoints_.end());
   }
-  scales_ = std::move(scales);
 }
 
-void OrbDetector::describe(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) {
-  CV_Assert(can_describe() && !levels_.empty() && scales_.size() == levels_.size());
+void OrbDetector::describe(const std::vector<cv::Mat>& pyramid, std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) {
+  CV_Assert(can_describe() && !pyramid.empty() && scales_.size() == pyramid.size());
   // cv::ORB::compute with provided keypoints: the border filter, then the keypoints grouped by
   // level (stable).
-  cv::KeyPointsFilter::runByImageBorder(keypoints, levels_[0].size(), config_.patch_size_px);
+  cv::KeyPointsFilter::runByImageBorder(keypoints, pyramid[0].size(), config_.patch_size_px);
   if (keypoints.empty()) {
     descriptors.release();
     return;
@@ -514,7 +516,7 @@ void OrbDetector::describe(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descri
   int top = 0;
   bool sorted = true;
   for (size_t i = 0; i < keypoints.size(); ++i) {
-    CV_Assert(keypoints[i].octave >= 0 && keypoints[i].octave < static_cast<int>(levels_.size()));
+    CV_Assert(keypoints[i].octave >= 0 && keypoints[i].octave < static_cast<int>(pyramid.size()));
     if (i > 0 && keypoints[i].octave < keypoints[i - 1].octave) sorted = false;
     top = std::max(top, keypoints[i].octave);
   }
@@ -530,10 +532,10 @@ void OrbDetector::describe(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descri
   // such a submatrix takes OpenCV's general separable filter, not its bit-exact fixed-point one,
   // so the level is smoothed the same way here, as a submatrix of a mirrored copy.
   constexpr int kBlurBorder = 4;  // >= the kernel's radius 3
-  blurred_.resize(levels_.size());
+  blurred_.resize(pyramid.size());
   for (int l = 0; l <= top; ++l) {
     cv::Mat& ext = blurred_[static_cast<size_t>(l)];
-    const cv::Mat& level = levels_[static_cast<size_t>(l)];
+    const cv::Mat& level = pyramid[static_cast<size_t>(l)];
     cv::copyMakeBorder(level, ext, kBlurBorder, kBlurBorder, kBlurBorder, kBlurBorder, cv::BORDER_REFLECT_101 | cv::BORDER_ISOLATED);
     cv::Mat inner = ext(cv::Rect(kBlurBorder, kBlurBorder, level.cols, level.rows));
     cv::GaussianBlur(inner, inner, cv::Size(7, 7), 2, 2, cv::BORDER_REFLECT_101);
@@ -546,7 +548,7 @@ void OrbDetector::describe(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descri
     const float inv_scale = 1.f / scales_[l];
     // Level coordinates as cv::ORB recovers them from the level-0 position.
     const cv::Point2f level_pt(static_cast<float>(cvRound(k.pt.x * inv_scale)), static_cast<float>(cvRound(k.pt.y * inv_scale)));
-    k.angle = ic_angle(levels_[l], level_pt, half_patch, umax_);
+    k.angle = ic_angle(pyramid[l], level_pt, half_patch, umax_);
     describe_one(blurred_[l], cvRound(k.pt.x * inv_scale) + kBlurBorder, cvRound(k.pt.y * inv_scale) + kBlurBorder, k.angle,
                  pattern_.data(),
                  descriptors.ptr<uchar>(static_cast<int>(i)));

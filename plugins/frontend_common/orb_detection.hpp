@@ -35,7 +35,13 @@ class OrbDetector {
   /// the same as setting the angles as detect() does and then
   /// make_orb(config, max_detections)->compute(image, keypoints, descriptors), which drops
   /// keypoints within the edge threshold of the border and orders them by level (stable).
-  void describe(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors);
+  void describe(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) { describe(levels_, keypoints, descriptors); }
+  /// The same on a pyramid taken from an earlier detect() by take_pyramid(). Not thread safe
+  /// with itself (scratch buffers), but may run while detect() runs on another image.
+  void describe(const std::vector<cv::Mat>& pyramid, std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors);
+  /// The last detect()'s pyramid (level 0 is its image), handed over: the next detect() builds
+  /// its levels in new buffers.
+  std::vector<cv::Mat> take_pyramid() { return std::move(levels_); }
 
  private:
   OrbConfig config_;
@@ -43,7 +49,7 @@ class OrbDetector {
   std::vector<int> umax_;                    // half-widths of the circular orientation patch
   std::vector<cv::Mat> levels_, masks_;      // reused pyramid buffers
   std::vector<cv::KeyPoint> level_keypoints_;
-  std::vector<float> scales_;                // of the last detect()
+  std::vector<float> scales_;                // level scales (cv::ORB's)
   std::vector<cv::Mat> blurred_;             // levels smoothed for the descriptor tests (reused)
   std::vector<cv::Point> pattern_;           // 256 pairs of test points (empty: cv::ORB describes)
   std::vector<cv::KeyPoint> by_level_;
