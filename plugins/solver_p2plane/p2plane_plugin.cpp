@@ -72,6 +72,9 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
                        "Fewer dense residuals: the feature solution is returned instead."),
         ParamSpec::Int("normal_step_px", 1, 1, 8, "px",
                        "Neighbour distance of the image-neighbourhood normals (larger: smoother, blurs edges)."),
+        ParamSpec::Double("normal_min_baseline_m", 0.0, 0.0, 10.0, "m",
+                          "Normals from neighbours at least this far apart (the pixel step grows at short range, up to 8 px): "
+                          "near the sensor adjacent pixels are millimetres apart and their range noise scatters the normals; 0 = normal_step_px everywhere."),
         ParamSpec::Double("max_depth_jump_fraction", 0.1, 0.0, 10.0, "",
                           "Neighbouring ranges differing by more than this fraction are a depth edge (no normal, no sample)."),
         ParamSpec::Double("plane_tolerance_m", 0.02, 0.0, 10.0, "m",
@@ -161,6 +164,7 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
     o.samples.max_range_m = params.get_double("max_range_m");
     o.samples.max_depth_jump_fraction = params.get_double("max_depth_jump_fraction");
     o.normals.step_px = static_cast<int>(params.get_int("normal_step_px"));
+    o.normals.min_baseline_m = params.get_double("normal_min_baseline_m");
     o.normals.max_depth_jump_fraction = params.get_double("max_depth_jump_fraction");
     o.normals.plane_tolerance_m = params.get_double("plane_tolerance_m");
     o.normals.plane_tolerance_fraction = params.get_double("plane_tolerance_fraction");

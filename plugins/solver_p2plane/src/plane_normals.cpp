@@ -11,8 +11,33 @@ void PlaneNormals::reset(const OrganizedCloud& cloud, const NormalOptions& optio
   cloud_ = cloud;
   options_ = options;
   options_.step_px = std::max(1, options_.step_px);
+  options_.max_step_px = std::max(options_.step_px, options_.max_step_px);
   state_.assign(cloud.size(), kUnknown);
   normal_.resize(cloud.size());
+  // Angular pitch of columns (a full turn) and of rows (measured: beam spacings differ between
+  // sensors), from the directions of vertically adjacent valid pixels in a few columns.
+  column_angle_rad_ = cloud.width > 0 ? static_cast<float>(2.0 * M_PI / cloud.width) : 0.0f;
+  row_angle_rad_ = column_angle_rad_;
+  if (options_.min_baseline_m > 0.0 && cloud.height > 1) {
+    double sum = 0.0;
+    int n = 0;
+    for (int c = 0; c < cloud.width; c += std::max(1, cloud.width / 64))
+      for (int r = 0; r + 1 < cloud.height; ++r) {
+        const std::size_t i = cloud.index(r, c), j = cloud.index(r + 1, c);
+        if (!cloud.is_valid(i) || !cloud.is_valid(j)) continue;
+        const Eigen::Vector3f a = cloud.point(i).normalized(), b = cloud.point(j).normalized();
+        sum += std::atan2(a.cross(b).norm(), a.dot(b));
+        ++n;
+      }
+    if (n > 0) row_angle_rad_ = static_cast<float>(sum / n);
+  }
+}
+
+int PlaneNormals::step_for(float range_m, float angle_rad) const {
+  if (!(options_.min_baseline_m > 0.0) || !(angle_rad > 0.0f) || !(range_m > 0.0f)) return options_.step_px;
+  // Central differences span two steps.
+  const double step = std::ceil(options_.min_baseline_m / (2.0 * range_m * angle_rad));
+  return std::clamp(static_cast<int>(step), options_.step_px, options_.max_step_px);
 }
 
 const Eigen::Vector3f* PlaneNormals::at(int row, int col) {
@@ -26,7 +51,7 @@ bool PlaneNormals::compute(int row, int col, Eigen::Vector3f& normal) const {
   if (!cloud_.is_valid(i)) return false;
   const Eigen::Vector3f p = cloud_.point(i);
   const float range = cloud_.range(i);
-  const int s = options_.step_px;
+  const int s_col = step_for(range, column_angle_rad_), s_row = step_for(range, row_angle_rad_);
   // A neighbour continues the surface if it is valid and its range is within the jump fraction.
   auto neighbour = [&](int r, int c, Eigen::Vector3f& q) {
     if (r < 0 || r >= cloud_.height) return false;
@@ -37,8 +62,8 @@ bool PlaneNormals::compute(int row, int col, Eigen::Vector3f& normal) const {
     return true;
   };
   Eigen::Vector3f left, right, up, down;
-  const bool has_left = neighbour(row, col - s, left), has_right = neighbour(row, col + s, right);
-  const bool has_up = neighbour(row - s, col, up), has_down = neighbour(row + s, col, down);
+  const bool has_left = neighbour(row, col - s_col, left), has_right = neighbour(row, col + s_col, right);
+  const bool has_up = neighbour(row - s_row, col, up), has_down = neighbour(row + s_row, col, down);
   if (!(has_left || has_right) || !(has_up || has_down)) return false;
   // Central differences where possible: they do not contain p's own range noise, so the normal
   // and the residual n . (T p_cur - p) it is used in have independent errors.

@@ -13,7 +13,12 @@
 namespace lvo::p2plane {
 
 struct NormalOptions {
-  int step_px = 1;                       ///< neighbour distance in pixels (larger: smoother, blurs edges)
+  int step_px = 1;                       ///< neighbour distance in pixels at least (larger: smoother, blurs edges)
+  /// Neighbours at least this far apart across the pixel (the step grows at short range): the
+  /// range noise of pixels a few millimetres apart turns a wall's normal by tens of degrees,
+  /// which both adds noise and fakes information along directions no surface observes.
+  double min_baseline_m = 0.0;
+  int max_step_px = 8;                   ///< ... up to this many pixels
   double max_depth_jump_fraction = 0.1;  ///< a neighbour whose range differs more is across an edge
   /// A neighbour further than tolerance_m + tolerance_fraction * |neighbour - pixel| from the
   /// plane makes the pixel non-planar (corner, fold, clutter).
@@ -33,8 +38,13 @@ class PlaneNormals {
   enum State : uint8_t { kUnknown = 0, kPlanar = 1, kNotPlanar = 2 };
   bool compute(int row, int col, Eigen::Vector3f& normal) const;
 
+  /// Pixel step that puts the two neighbours min_baseline_m apart at `range_m` for pixels
+  /// `angle_rad` apart.
+  int step_for(float range_m, float angle_rad) const;
+
   OrganizedCloud cloud_;
   NormalOptions options_;
+  float column_angle_rad_ = 0.0f, row_angle_rad_ = 0.0f;  ///< angular pitch of the grid
   std::vector<uint8_t> state_;
   std::vector<Eigen::Vector3f> normal_;
 };
