@@ -101,7 +101,7 @@ void BM_P2PlaneSolveContinuousTime(benchmark::State& state) {
   lvo::p2plane::PointToPlaneSolver solver{lvo::p2plane::SolverOptions{}};
   const double applied[6] = {0, 0, 0, 0, 0, 0};
   lvo::p2plane::CurrentSweep sweep;
-  sweep.set(applied, s.cur.column_timestamp_ns.data(), s.cur.sensor->pixel_shift_by_row.data(), s.cur.height, s.cur.width);
+  sweep.set(applied, nullptr, s.cur.column_timestamp_ns.data(), s.cur.sensor->pixel_shift_by_row.data(), s.cur.height, s.cur.width);
   std::vector<double> times_s(s.p_cur_m.size(), 0.05);
   lvo::p2plane::FeatureTerms features{{s.p_prev_m, s.p_cur_m, s.weight}, s.indices, times_s};
   lvo::p2plane::DenseResult r;

@@ -219,13 +219,14 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
     if (!LVO_HAS_FIELD(&input, lvo_solve_input, deskew_velocity_prev) || input.time_cur_s == nullptr) return;
     const lvo_scan_view* prev = input.scan_prev;
     const lvo_scan_view* cur = input.scan_cur;
+    const bool has_change = LVO_HAS_FIELD(&input, lvo_solve_input, deskew_change_prev);  // ABI 1.2
     if (prev && LVO_HAS_FIELD(prev, lvo_scan_view, pixel_shift_by_row))
-      prev_sweep_.set(input.deskew_velocity_prev, prev->column_timestamp_ns, prev->pixel_shift_by_row, prev->height,
-                      prev->width);
+      prev_sweep_.set(input.deskew_velocity_prev, has_change ? input.deskew_change_prev : nullptr,
+                      prev->column_timestamp_ns, prev->pixel_shift_by_row, prev->height, prev->width);
     if (continuous_time_ && cur && LVO_HAS_FIELD(cur, lvo_scan_view, pixel_shift_by_row) &&
         LVO_HAS_FIELD(&out, lvo_pose_out, sweep_velocity_correction))
-      cur_sweep_.set(input.deskew_velocity_cur, cur->column_timestamp_ns, cur->pixel_shift_by_row, cur->height,
-                     cur->width);
+      cur_sweep_.set(input.deskew_velocity_cur, has_change ? input.deskew_change_cur : nullptr, cur->column_timestamp_ns,
+                     cur->pixel_shift_by_row, cur->height, cur->width);
   }
 
   /// The organized view of a scan, or an unusable one (null, empty, missing xyz/valid).

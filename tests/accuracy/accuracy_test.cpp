@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -251,6 +253,37 @@ TEST(FirstStep, DefaultFirstStepIsAsGoodAsTheOthers) {
   const double first_deg = std::sqrt(c[3] * c[3] + c[4] * c[4] + c[5] * c[5]);
   std::printf("default: first step rotation error %.3f deg (step RMSE %.3f deg)\n", first_deg, r.e.step.r_rmse_deg);
   EXPECT_LT(first_deg, 0.2) << "the first step should be solved against a deskewed first scan";
+}
+
+}  // namespace
+
+namespace {
+
+// runner.deskew_two_pass (both scans deskewed again with the solved step and the velocity change
+// within each sweep, the step solved again) cuts the per-step rotation error of the default graph.
+// Measured on the 40-scan walk (2026-12-13): 0.077 -> 0.060 deg, 4.8 -> 3.5 mm; asserted: at least
+// 15 % lower rotation error. (Over the 1240-scan loop it also lowers the per-step error, 0.139 ->
+// 0.110 deg, but its ATE and drift are worse: docs/ACCURACY.md.)
+TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
+  const fs::path seq = sequence("urban", "walk", kWalkScans);
+  lvo::test::TempDir dir("lvo_two_pass");
+  std::ifstream in(lvo::test::source_dir() / "configs" / "default.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string key = "  deskew: true";
+  const auto at = yaml.find(key);
+  ASSERT_NE(at, std::string::npos) << "configs/default.yaml should set runner.deskew: true";
+  yaml.insert(yaml.find('\n', at) + 1, "  deskew_two_pass: true\n");
+  const fs::path config = dir.path() / "default_two_pass.yaml";
+  std::ofstream(config) << yaml;
+  const RunResult one = run_config(lvo::test::source_dir() / "configs" / "default.yaml", seq);
+  const RunResult two = run_config(config, seq);
+  ASSERT_TRUE(one.ok && two.ok);
+  std::printf("default: step RMSE %.4f m / %.3f deg; with deskew_two_pass %.4f m / %.3f deg\n", one.e.step.t_rmse_m,
+              one.e.step.r_rmse_deg, two.e.step.t_rmse_m, two.e.step.r_rmse_deg);
+  EXPECT_LT(two.e.step.r_rmse_deg, 0.85 * one.e.step.r_rmse_deg);
+  EXPECT_LT(two.e.step.t_rmse_m, 1.2 * one.e.step.t_rmse_m);
 }
 
 }  // namespace

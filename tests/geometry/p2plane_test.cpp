@@ -430,7 +430,7 @@ struct SweepPair {
     double v[6];
     as_array(velocity, v);
     lvo::p2plane::SweepUndo undo;
-    undo.set(v, scan.column_timestamp_ns.data(), scan.sensor->pixel_shift_by_row.data(), scan.height, scan.width);
+    undo.set(v, nullptr, scan.column_timestamp_ns.data(), scan.sensor->pixel_shift_by_row.data(), scan.height, scan.width);
     return undo;
   }
 };
@@ -463,6 +463,28 @@ TEST(P2PlaneSweep, UndoingTheHostsDeskewMapsEveryPointBackToTheDeskewedPixel) {
               without);
   EXPECT_GT(with_undo, 0.99);
   EXPECT_LT(without, 0.9) << "deskewing moves points off their pixel's ray by several columns";
+}
+
+// ABI 1.2: the host's deskew may bend the sweep (a velocity changing within it); the undo must
+// take the same change to find the pixels.
+TEST(P2PlaneSweep, TheUndoTakesTheVelocityChangeWithinTheSweep) {
+  const SweepPair pair;
+  lvo::SweepVelocity bent = pair.velocity;
+  bent.angular_change_rad_per_s2 = Eigen::Vector3d(1.0, 10.0, -3.0);  // 0.7 deg of pitch mid-sweep
+  bent.linear_change_m_per_s2 = Eigen::Vector3d(0.5, 0.0, 2.0);
+  lvo::LidarScan deskewed;
+  lvo::deskew_scan(pair.cur_raw, bent, deskewed);
+  double v[6], c[6];
+  as_array(bent, v);
+  for (int k = 0; k < 3; ++k) c[k] = bent.angular_change_rad_per_s2[k], c[3 + k] = bent.linear_change_m_per_s2[k];
+  const auto* shift = deskewed.sensor->pixel_shift_by_row.data();
+  lvo::p2plane::SweepUndo with_change, without_change;
+  with_change.set(v, c, deskewed.column_timestamp_ns.data(), shift, deskewed.height, deskewed.width);
+  without_change.set(v, nullptr, deskewed.column_timestamp_ns.data(), shift, deskewed.height, deskewed.width);
+  const double exact = own_pixel_fraction(deskewed, &with_change), mean_only = own_pixel_fraction(deskewed, &without_change);
+  std::printf("bent deskew: %.4f of the points on their own pixel with the change undone, %.4f without\n", exact, mean_only);
+  EXPECT_GT(exact, 0.99);
+  EXPECT_LT(mean_only, 0.9);
 }
 
 TEST(P2PlaneSweep, RecoversTheMotionBetweenDeskewedScans) {
@@ -498,7 +520,7 @@ TEST(P2PlaneSweep, EstimatesWhatTheHostsSweepVelocityGuessMissed) {
   double applied[6];
   as_array(guess, applied);
   lvo::p2plane::CurrentSweep sweep;
-  sweep.set(applied, cur_guess.column_timestamp_ns.data(), cur_guess.sensor->pixel_shift_by_row.data(), cur_guess.height,
+  sweep.set(applied, nullptr, cur_guess.column_timestamp_ns.data(), cur_guess.sensor->pixel_shift_by_row.data(), cur_guess.height,
             cur_guess.width);
   ASSERT_TRUE(sweep.active());
 

@@ -52,9 +52,13 @@ MovingScan render(const lvo::SweepVelocity& velocity) {
       const size_t i = static_cast<size_t>(r) * kCols + c;
       m.world[i] = X;
       const double tau_s = static_cast<double>(s.pixel_timestamp_ns(r, c) - s.timestamp_ns()) * 1e-9;
-      // Pose at tau in the scan-time frame: R = Exp(w tau), t = v tau; the sensor sees R^T (X - t).
+      // Pose at tau in the scan-time frame: R = Exp(w tau + cw b), t = v tau + cv b with
+      // b = tau (tau - D) / 2 (D: the last column's time); the sensor sees R^T (X - t).
+      const double sweep_s = static_cast<double>(s.column_timestamp_ns.back() - s.timestamp_ns()) * 1e-9;
+      const double b_s2 = 0.5 * tau_s * (tau_s - sweep_s);
       const Eigen::Vector3d p =
-          exp_so3(velocity.angular_rad_per_s * tau_s).transpose() * (X - velocity.linear_m_per_s * tau_s);
+          exp_so3(velocity.angular_rad_per_s * tau_s + velocity.angular_change_rad_per_s2 * b_s2).transpose() *
+          (X - velocity.linear_m_per_s * tau_s - velocity.linear_change_m_per_s2 * b_s2);
       for (int k = 0; k < 3; ++k) s.xyz_m[3 * i + k] = static_cast<float>(p[k]);
       s.range_m[i] = static_cast<float>(p.norm());
     }
@@ -82,6 +86,20 @@ TEST(Deskew, UndoesConstantVelocityMotionDuringTheSweep) {
   lvo::deskew_scan(m.scan, walking(), out);
   EXPECT_LT(max_error_m(out, m.world), 1e-5);  // float precision
   EXPECT_EQ(out.range_m, m.scan.range_m);      // only xyz change
+}
+
+// A hand-held sensor's pitch rate swings by ~10 deg/s within one sweep.
+TEST(Deskew, UndoesAVelocityThatChangesWithinTheSweep) {
+  lvo::SweepVelocity v = walking();
+  v.angular_change_rad_per_s2 = Eigen::Vector3d(0.5, 3.0, -1.0);
+  v.linear_change_m_per_s2 = Eigen::Vector3d(0.3, -0.5, 2.0);
+  const MovingScan m = render(v);
+  lvo::LidarScan out;
+  lvo::deskew_scan(m.scan, walking(), out);  // the mean velocity alone: the middle of the sweep stays bent
+  const double mean_only_m = max_error_m(out, m.world);
+  EXPECT_GT(mean_only_m, 0.01);
+  lvo::deskew_scan(m.scan, v, out);
+  EXPECT_LT(max_error_m(out, m.world), 1e-5);
 }
 
 TEST(Deskew, WrongVelocityLeavesTheDifference) {

@@ -89,6 +89,10 @@ const std::vector<host::ParamInfo>& runner_params() {
       boolean("deskew", false,
               "Undistort each scan's xyz for the motion during its sweep (per-column timestamps, constant velocity); "
               "skipped for inputs without timestamps."),
+      boolean("deskew_two_pass", false,
+              "With deskew: once the step is solved, deskew both scans again with the motion it implies (the reference's "
+              "sweep spans the step; the velocity changing within the sweep from the neighbouring sweeps') and solve the "
+              "step again: a hand-held sensor's velocity changes within one sweep. One more lift/reject/solve per scan."),
       boolean("keyframes", false,
               "Match each scan against the last keyframe instead of the previous scan: no drift while standing still or creeping."),
       number("keyframe_max_translation_m", 1.0, 0.0, 1e3, "m", "With keyframes: a new keyframe once a scan is farther than this from the last."),

@@ -36,14 +36,18 @@ void deskew_scan(const LidarScan& scan, const SweepVelocity& velocity, LidarScan
   R_scan_column.resize(static_cast<size_t>(W));
   t_scan_column.resize(static_cast<size_t>(W));
   const int64_t t0_ns = scan.timestamp_ns();
+  const int64_t last_ns = *std::max_element(scan.column_timestamp_ns.begin(), scan.column_timestamp_ns.end());
+  const double sweep_s = static_cast<double>(last_ns - t0_ns) * 1e-9;
   for (int m = 0; m < W; ++m) {
     const double tau_s = static_cast<double>(scan.column_timestamp_ns[static_cast<size_t>(m)] - t0_ns) * 1e-9;
-    const Eigen::Vector3d rotvec = omega_rad_per_s * tau_s;
+    const double bend_s2 = 0.5 * tau_s * (tau_s - sweep_s);
+    const Eigen::Vector3d rotvec = omega_rad_per_s * tau_s + velocity.angular_change_rad_per_s2 * bend_s2;
     const double angle = rotvec.norm();
     const Eigen::Matrix3d R =
         angle > 1e-12 ? Eigen::AngleAxisd(angle, rotvec / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
     R_scan_column[static_cast<size_t>(m)] = R.cast<float>();
-    t_scan_column[static_cast<size_t>(m)] = (velocity_m_per_s * tau_s).cast<float>();
+    t_scan_column[static_cast<size_t>(m)] =
+        (velocity_m_per_s * tau_s + velocity.linear_change_m_per_s2 * bend_s2).cast<float>();
   }
   for (int r = 0; r < H; ++r) {
     const int shift = (scan.sensor && r < static_cast<int>(scan.sensor->pixel_shift_by_row.size()))

@@ -121,9 +121,12 @@ struct Pipeline::Impl {
   SweepVelocity velocity_ref_applied;                // what scan_ref's xyz were deskewed with
   std::optional<SweepVelocity> velocity_ref_anchor;  // step motion from the reference to the scan after it
   SweepVelocity velocity_cur_applied;                // what this step's scan was deskewed with
-  // A scan whose own sweep velocity was never estimated (the first one, or after a failed step)
-  // keeps its raw copy: as the reference it is deskewed once the step gives that velocity.
+  // Raw (not deskewed) copies, for the second pass (solve_again_deskewed).
   std::shared_ptr<const LidarScan> scan_last_raw, scan_ref_raw;
+  bool velocity_last_estimated = false, velocity_ref_estimated = false;  // was it deskewed with its own estimate
+  std::optional<SweepVelocity> velocity_before_ref;  // mean velocity of the sweep before the reference's
+  Eigen::Matrix3d R_before_ref = Eigen::Matrix3d::Identity();  // rotation from the reference's frame to that sweep's
+  Eigen::Matrix3d R_ref_anchor = Eigen::Matrix3d::Identity();  // this step's rotation (with velocity_ref_anchor)
   std::optional<SweepVelocity> sweep_correction;     // the solver's continuous-time estimate, this step
   uint64_t next_frame_id = 1;  // only project() touches it
   std::mutex spare_mutex;      // project() and step() may run on different threads
@@ -246,6 +249,10 @@ struct Pipeline::Impl {
         input.deskew_velocity_cur[3 + k] = v.linear_m_per_s[k];
         input.deskew_velocity_prev[k] = v_prev.angular_rad_per_s[k];
         input.deskew_velocity_prev[3 + k] = v_prev.linear_m_per_s[k];
+        input.deskew_change_cur[k] = v.angular_change_rad_per_s2[k];
+        input.deskew_change_cur[3 + k] = v.linear_change_m_per_s2[k];
+        input.deskew_change_prev[k] = v_prev.angular_change_rad_per_s2[k];
+        input.deskew_change_prev[3 + k] = v_prev.linear_change_m_per_s2[k];
       }
     }
     const auto t0 = Clock::now();
@@ -387,28 +394,50 @@ struct Pipeline::Impl {
     }
   }
 
-  /// The reference still has the motion distortion of its sweep when no estimate of its
-  /// sweep velocity existed (the first scan, or the scan after a failed step): a hand-held
-  /// sensor pitches up to a degree within one sweep, and the step comes out that wrong. The
-  /// reference's sweep spans the time to this scan, so the step just solved gives its velocity:
-  /// both scans are deskewed with it and the step is solved again (the frontends' matches are
-  /// kept). Costs one more solve, on such steps only. Returns the scan now current.
-  std::shared_ptr<const LidarScan> redo_with_reference_deskewed(bool consecutive, double dt_s,
-                                                                const std::shared_ptr<const LidarScan>& raw,
-                                                                std::shared_ptr<const LidarScan> cur,
-                                                                const lvo_motion_hint& hint, StepResult& r) {
-    if (!r.ok || !consecutive || !config.runner.deskew || !scan_ref_raw || !(dt_s > 0.0)) return cur;
+  /// Second pass of a step: both scans deskewed again with the motion the first pass solved,
+  /// the step solved again with the frontends' matches kept.
+  /// - The reference's sweep spans the step, so its mean velocity is the step over dt. Always done
+  ///   when the reference had no estimate of its own (the first scan, or the one after a failed
+  ///   step): its xyz still have all of its sweep's distortion, which a hand-held sensor's pitch
+  ///   makes a degree.
+  /// - With runner.deskew_two_pass, every step: the change of the velocity within the reference's
+  ///   sweep from the sweeps before and after it (central difference of their means; the one
+  ///   after is this scan's, estimated by the first pass), and within this scan's from its
+  ///   reference's to its own (one-sided). Neighbouring velocities are each in their own scan's
+  ///   frame; between scans that turn ~1 deg the difference is negligible here.
+  /// Returns the scan now current (the first pass's if the second fails).
+  std::shared_ptr<const LidarScan> solve_again_deskewed(bool consecutive, double dt_s,
+                                                        const std::shared_ptr<const LidarScan>& raw,
+                                                        std::shared_ptr<const LidarScan> cur, const lvo_motion_hint& hint,
+                                                        StepResult& r) {
+    const RunnerConfig& rc = config.runner;
+    if (!r.ok || !consecutive || !rc.deskew || !scan_ref_raw || !(dt_s > 0.0)) return cur;
+    if (!rc.deskew_two_pass && velocity_ref_estimated) return cur;
     if (!can_deskew(*scan_ref_raw) || !can_deskew(*raw)) return cur;
-    const SweepVelocity v_ref = velocity_of_step(r.T_prev_cur, dt_s);  // T_ref_cur: the reference is the last scan
-    StepResult redo = r;
-    redo.deskewed = false;
-    const std::shared_ptr<const LidarScan> ref = deskewed(scan_ref_raw, v_ref, redo);
-    std::shared_ptr<const LidarScan> cur_redo = cur;
-    SweepVelocity v_cur = velocity_cur_applied;
-    if (!r.deskewed) {  // no guess for this scan either: the same velocity
-      cur_redo = deskewed(raw, v_ref, redo);
-      v_cur = v_ref;
+    SweepVelocity v_ref = velocity_of_step(r.T_prev_cur, dt_s);  // T_ref_cur: the reference is the last scan
+    SweepVelocity v_cur = v_ref;  // constant velocity, unless the first pass estimated this sweep's
+    if (r.deskewed && sweep_correction) {
+      v_cur = velocity_cur_applied;
+      v_cur.angular_rad_per_s += sweep_correction->angular_rad_per_s + v_ref.angular_rad_per_s -
+                                 velocity_ref_applied.angular_rad_per_s;
+      v_cur.linear_m_per_s += sweep_correction->linear_m_per_s + v_ref.linear_m_per_s - velocity_ref_applied.linear_m_per_s;
     }
+    if (rc.deskew_two_pass) {
+      // Velocities compared in one frame: the reference's for its sweep, this scan's for its own.
+      const Eigen::Matrix3d R_ref_cur = r.T_prev_cur.topLeftCorner<3, 3>();
+      if (velocity_before_ref) {
+        const Eigen::Matrix3d R_ref_before = R_before_ref.transpose();
+        v_ref.angular_change_rad_per_s2 =
+            (R_ref_cur * v_cur.angular_rad_per_s - R_ref_before * velocity_before_ref->angular_rad_per_s) / (2.0 * dt_s);
+        v_ref.linear_change_m_per_s2 =
+            (R_ref_cur * v_cur.linear_m_per_s - R_ref_before * velocity_before_ref->linear_m_per_s) / (2.0 * dt_s);
+      }
+      v_cur.angular_change_rad_per_s2 = (v_cur.angular_rad_per_s - R_ref_cur.transpose() * v_ref.angular_rad_per_s) / dt_s;
+      v_cur.linear_change_m_per_s2 = (v_cur.linear_m_per_s - R_ref_cur.transpose() * v_ref.linear_m_per_s) / dt_s;
+    }
+    StepResult redo = r;
+    const std::shared_ptr<const LidarScan> ref = deskewed(scan_ref_raw, v_ref, redo);
+    const std::shared_ptr<const LidarScan> cur_redo = deskewed(raw, v_cur, redo);
     redo.deskewed = true;
     redo.ok = false;
     redo.failure.clear();
@@ -420,7 +449,7 @@ struct Pipeline::Impl {
     velocity_ref_applied = v_ref;
     velocity_cur_applied = v_cur;
     run_nodes(*ref, *cur_redo, hint, redo, false);
-    if (!redo.ok) {  // keep the first solution (and say why the second failed in the log)
+    if (!redo.ok) {  // keep the first pass's solution
       velocity_ref_applied = keep_ref;
       velocity_cur_applied = keep_cur;
       sweep_correction = keep_correction;
@@ -445,6 +474,9 @@ struct Pipeline::Impl {
       scan_ref = scan_last;
       scan_ref_raw = scan_last_raw;
       velocity_ref_applied = velocity_last_applied;
+      velocity_ref_estimated = velocity_last_estimated;
+      velocity_before_ref = velocity_ref_anchor;  // the previous step's motion: the sweep before this reference's
+      R_before_ref = R_ref_anchor;
       velocity_ref_anchor.reset();
       T_ref_last = Eigen::Matrix4d::Identity();
     }
@@ -483,7 +515,7 @@ struct Pipeline::Impl {
     Eigen::Matrix4d T_ref_cur = Eigen::Matrix4d::Identity();
     if (r.has_step) {
       run_nodes(*scan_ref, *cur, hint, r, true);
-      cur = redo_with_reference_deskewed(consecutive, dt_s, in.scan, cur, hint, r);
+      cur = solve_again_deskewed(consecutive, dt_s, in.scan, cur, hint, r);
       if (!r.ok && r.failure.empty()) r.failure = "the output node '" + config.output_node + "' produced no pose";
       if (r.ok) {
         T_ref_cur = r.T_prev_cur;
@@ -493,7 +525,10 @@ struct Pipeline::Impl {
 
     last_becomes_reference = becomes_reference(r, T_ref_cur);
     // This scan's sweep velocity: the solver's continuous-time estimate (anchored), else the step's motion.
-    if (r.ok && consecutive && dt_s > 0.0) velocity_ref_anchor = velocity_of_step(r.T_prev_cur, dt_s);
+    if (r.ok && consecutive && dt_s > 0.0) {
+      velocity_ref_anchor = velocity_of_step(r.T_prev_cur, dt_s);
+      R_ref_anchor = r.T_prev_cur.topLeftCorner<3, 3>();
+    }
     velocity_last.reset();
     if (r.ok && sweep_correction) {
       // guess + correction; against the previous scan, the reference's level is re-anchored too.
@@ -515,10 +550,11 @@ struct Pipeline::Impl {
     scan_last = cur;
     scan_last_raw = in.scan;
     velocity_last_applied = velocity_cur_applied;
+    velocity_last_estimated = false;
     if (last_becomes_reference && r.ok && r.deskewed) {
       scan_last = deskewed(in.scan, velocity_last, r);  // the estimate beats the guess it was deskewed with
       velocity_last_applied = *velocity_last;
-      scan_last_raw.reset();  // its sweep velocity is estimated
+      velocity_last_estimated = true;
     }
     T_ref_last = T_ref_cur;
     r.new_keyframe = last_becomes_reference;
@@ -565,6 +601,9 @@ void Pipeline::reset() {
   impl_->scan_last.reset();
   impl_->scan_last_raw.reset();
   impl_->scan_ref_raw.reset();
+  impl_->velocity_last_estimated = impl_->velocity_ref_estimated = false;
+  impl_->velocity_before_ref.reset();
+  impl_->R_before_ref = impl_->R_ref_anchor = Eigen::Matrix3d::Identity();
   impl_->T_ref_last = Eigen::Matrix4d::Identity();
   impl_->last_becomes_reference = true;
   impl_->velocity_last.reset();

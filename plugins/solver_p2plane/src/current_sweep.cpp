@@ -12,13 +12,15 @@ namespace lvo::p2plane {
 
 using geometry::exp_so3;
 
-void CurrentSweep::set(const double applied[6], const int64_t* column_timestamp_ns, const int32_t* pixel_shift_by_row,
-                       int height, int width) {
+void CurrentSweep::set(const double applied[6], const double change[6], const int64_t* column_timestamp_ns,
+                       const int32_t* pixel_shift_by_row, int height, int width) {
   active_ = false;
   if (applied == nullptr || column_timestamp_ns == nullptr || height <= 0 || width <= 0) return;
   w_ = Eigen::Vector3d(applied[0], applied[1], applied[2]);
   v_ = Eigen::Vector3d(applied[3], applied[4], applied[5]);
-  if (!w_.allFinite() || !v_.allFinite()) return;
+  cw_ = change ? Eigen::Vector3d(change[0], change[1], change[2]) : Eigen::Vector3d::Zero();
+  cv_ = change ? Eigen::Vector3d(change[3], change[4], change[5]) : Eigen::Vector3d::Zero();
+  if (!w_.allFinite() || !v_.allFinite() || !cw_.allFinite() || !cv_.allFinite()) return;
   width_ = width;
   shift_.assign(static_cast<std::size_t>(height), 0);
   if (pixel_shift_by_row)
@@ -26,6 +28,7 @@ void CurrentSweep::set(const double applied[6], const int64_t* column_timestamp_
   tau_s_.resize(static_cast<std::size_t>(width));
   for (int m = 0; m < width; ++m)
     tau_s_[static_cast<std::size_t>(m)] = static_cast<double>(column_timestamp_ns[m] - column_timestamp_ns[0]) * 1e-9;
+  sweep_s_ = *std::max_element(tau_s_.begin(), tau_s_.end());
   active_ = true;
   rotations_about(w_, R_applied_);
   set_correction(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
@@ -37,6 +40,10 @@ void CurrentSweep::rotations_about(const Eigen::Vector3d& angular_rad_per_s, std
   // spacing changes (it is uniform up to the nanosecond rounding of the timestamps).
   R.resize(tau_s_.size());
   if (tau_s_.empty()) return;
+  if (cw_.squaredNorm() > 0.0) {  // the axis changes from column to column
+    for (std::size_t m = 0; m < tau_s_.size(); ++m) R[m] = exp_so3(angular_rad_per_s * tau_s_[m] + cw_ * bend_s2(tau_s_[m]));
+    return;
+  }
   R[0] = exp_so3(angular_rad_per_s * tau_s_[0]);
   double last_step_s = -1.0;
   Eigen::Matrix3d increment = Eigen::Matrix3d::Identity();
@@ -58,7 +65,8 @@ void CurrentSweep::set_correction(const Eigen::Vector3d& dw_rad_per_s, const Eig
   b_.resize(tau_s_.size());
   for (std::size_t m = 0; m < tau_s_.size(); ++m) {
     A_[m] = A_[m] * R_applied_[m].transpose();  // Exp((w + dw) tau) Exp(w tau)^-1
-    b_[m] = (v_ + dv_) * tau_s_[m] - A_[m] * (v_ * tau_s_[m]);
+    const Eigen::Vector3d bend = cv_ * bend_s2(tau_s_[m]);
+    b_[m] = (v_ + dv_) * tau_s_[m] + bend - A_[m] * (v_ * tau_s_[m] + bend);
   }
 }
 

@@ -11,10 +11,17 @@
 
 namespace lvo {
 
-/// Velocity of the sensor during one sweep, in its own frame at the scan time.
+/// Velocity of the sensor during one sweep, in its own frame at the scan time: the mean over the
+/// sweep and how fast it changes. The point fired tau s after the scan time is moved by
+///   rotation vector  angular * tau + angular_change * tau (tau - D) / 2
+///   translation      linear  * tau + linear_change  * tau (tau - D) / 2
+/// (D = the sweep's duration): a velocity linear in time whose displacement over the whole
+/// sweep is the mean's, so the change bends only the middle of the sweep.
 struct SweepVelocity {
   Eigen::Vector3d angular_rad_per_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d linear_m_per_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_change_rad_per_s2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d linear_change_m_per_s2 = Eigen::Vector3d::Zero();
 };
 
 /// The constant velocity that moves the sensor by T_prev_cur (p_prev = T_prev_cur * p_cur) in dt_s.
@@ -24,8 +31,7 @@ SweepVelocity velocity_of_step(const Eigen::Matrix4d& T_prev_cur, double dt_s);
 bool can_deskew(const LidarScan& scan);
 
 /// `out` = `scan` with xyz_m undistorted to scan.timestamp_ns() for a sensor moving at
-/// `velocity`: the point fired tau seconds after it is moved by the rotation vector
-/// angular * tau and the translation linear * tau. Reuses out's buffers.
+/// `velocity` (SweepVelocity says how each point moves). Reuses out's buffers.
 void deskew_scan(const LidarScan& scan, const SweepVelocity& velocity, LidarScan& out);
 
 }  // namespace lvo

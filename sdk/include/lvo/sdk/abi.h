@@ -28,7 +28,7 @@ extern "C" {
 /** ABI version this header describes. Bump MINOR for appended fields/functions, MAJOR for any
  *  incompatible change (which should never be needed). */
 #define LVO_ABI_MAJOR 1
-#define LVO_ABI_MINOR 1
+#define LVO_ABI_MINOR 2
 
 /** Name of the one function every plugin library exports (type lvo_plugin_library_fn). */
 #define LVO_PLUGIN_ENTRY_POINT "lvo_plugin_library"
@@ -192,6 +192,13 @@ typedef struct lvo_solve_input {
    *  moved by Exp(angular * tau) p + linear * tau; a dense solver that projects points into the
    *  organized grid undoes this to find the pixel a point was measured in. */
   double deskew_velocity_prev[6];
+  /* ABI 1.2 */
+  /** How those velocities change within the sweep (angular rad/s^2, linear m/s^2; zero = constant
+   *  velocity, runner.deskew_two_pass sets them): the point fired tau s after its scan's timestamp
+   *  was moved by Exp(angular * tau + angular_change * b) p + linear * tau + linear_change * b with
+   *  b = tau (tau - D) / 2, D = the last column's time after the first. */
+  double deskew_change_cur[6];
+  double deskew_change_prev[6];
 } lvo_solve_input;
 
 /** Output of a pose solver. */

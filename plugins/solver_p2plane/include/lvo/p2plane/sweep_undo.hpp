@@ -2,8 +2,9 @@
 // The host's motion deskew of the previous scan, undone for the association. Deskewed xyz are
 // the geometry in the scan-time frame (what the residuals need), but the organized grid is the
 // MEASUREMENT grid: a point lies on its pixel's ray only as fired. The host moved the point fired
-// tau s after the scan time by p_d = Exp(angular * tau) p + linear * tau (abi.h
-// deskew_velocity_prev); undoing that for the pixel's column maps a query back onto the grid.
+// tau s after the scan time by p_d = Exp(angular * tau + angular_change * b) p + linear * tau +
+// linear_change * b, b = tau (tau - D) / 2 (abi.h deskew_velocity_prev, deskew_change_prev);
+// undoing that for the pixel's column maps a query back onto the grid.
 #include <cstdint>
 #include <vector>
 
@@ -13,11 +14,11 @@ namespace lvo::p2plane {
 
 class SweepUndo {
  public:
-  /// velocity = (angular rad/s, linear m/s); column_timestamp_ns: W entries by staggered column;
-  /// pixel_shift_by_row: H entries or null (0). Inactive (identity) for a zero velocity or
-  /// missing timestamps.
-  void set(const double velocity[6], const int64_t* column_timestamp_ns, const int32_t* pixel_shift_by_row, int height,
-           int width);
+  /// velocity = (angular rad/s, linear m/s); change = its change within the sweep (rad/s^2,
+  /// m/s^2) or null; column_timestamp_ns: W entries by staggered column; pixel_shift_by_row: H
+  /// entries or null (0). Inactive (identity) for a zero motion or missing timestamps.
+  void set(const double velocity[6], const double change[6], const int64_t* column_timestamp_ns,
+           const int32_t* pixel_shift_by_row, int height, int width);
   void clear() { active_ = false; }
   bool active() const { return active_; }
 
