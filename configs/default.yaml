@@ -20,6 +20,16 @@ nodes:
   features:
     kind: frontend
     plugin: klt
+    # The dense refinement only needs a decent seed (and the features to hold what geometry
+    # cannot, e.g. a hallway's axis): 400 tracks, a 15 px window, 10 LK iterations, started at the
+    # host's predicted position on the full-resolution level (predicted_pyramid_levels 0; the
+    # whole pyramid only when most tracks are lost). 1000 tracks / 21 px / 30 iterations took
+    # about 3x the matching time for nearly the same result (200-scan sim walk, with the solver
+    # below: 8.09 -> 8.21 mm and 0.120 -> 0.121 deg per step, drift 0.43 -> 0.40 %, ATE 0.023 ->
+    # 0.021 m). Not smaller: with an 11 or 13 px window, or predicted_pyramid_levels 1, one hard
+    # step of the 910-scan corridor loop (scan 186, half the matches outliers) ends 6 deg off
+    # (per-step rotation RMSE 0.18 -> 0.27-0.32 deg).
+    params: {max_tracks: 400, min_tracks: 200, win_size_px: 15, max_iterations: 10}
     inputs: {image: image}
   lifted:
     kind: lift
@@ -31,6 +41,12 @@ nodes:
   pose:
     kind: solver
     plugin: p2plane
+    # 6 Gauss-Newton iterations instead of 8 (about 0.6 ms less): the last ones run at the final
+    # kernel scale on the same associations (urban walk, 1000 tracks: 8.13 vs 8.09 mm, 0.1204 vs
+    # 0.1203 deg per step). Not 5: a hard step of the corridor loop then ends 5-6 deg off. The
+    # sample strides stay: row_stride 3 or col_stride 6 save about 1 ms but cost 7 % of the
+    # per-step translation error on the walk (row_stride 3: 17 % on the 1240-scan loop).
+    params: {max_iterations: 6}
     inputs: {inliers: inliers}
 runner:
   deskew: true       # undistort each scan for the motion during its sweep; p2plane refines that motion
