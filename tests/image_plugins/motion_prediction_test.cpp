@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <random>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -175,6 +177,43 @@ TEST(KltPrediction, AFarOffPredictionFallsBackToTheWholePyramid) {
   const auto stats = lvo::test::displacement_stats(tracker.match(a, b, MotionPrediction(f, &h)), k, 0, 0.5, 1024);
   EXPECT_EQ(tracker.full_pyramid_retries(), 1u);
   EXPECT_GE(stats.total, 200u);
+  EXPECT_GT(stats.fraction(), 0.95) << stats.within << " / " << stats.total;
+}
+
+// configs/default.yaml (and klt_ambient_p2plane.yaml) run KLT with these settings: 400 tracks,
+// a 15 px window, 10 iterations, LK from the prediction on the full-resolution level only
+// (predicted_pyramid_levels 0, the parameter's default). A hand-held step's prediction is a few
+// pixels off: that must be followed without the pyramid, and a far-off one must still be
+// recovered by the whole-pyramid retry.
+std::map<std::string, double> default_yaml_klt() {
+  return {{"max_tracks", 400.0}, {"min_tracks", 200.0}, {"win_size_px", 15.0}, {"max_iterations", 10.0}};
+}
+
+TEST(KltPrediction, TheDefaultYamlSettingsFollowAPredictionAFewPixelsOffAtFullResolution) {
+  SyntheticScene scene({1024, 128, 5.0, 3});
+  const double k = 30.0;
+  DefaultParams params(klt_param_specs(), default_yaml_klt());
+  KltTracker tracker = make_klt_tracker(params.params());
+  const FrameImage a = make_frame(1, scene.render(0, 0, 1.0, 1)), b = make_frame(2, scene.render(k, 0, 1.0, 2));
+  const lvo_frame_view f = frame_view(1024, 128, nullptr);
+  const lvo_motion_hint h = hint_of(yaw_by_columns(k - 3.0, 1024));  // 3 px short
+  const auto stats = lvo::test::displacement_stats(tracker.match(a, b, MotionPrediction(f, &h)), k, 0, 0.5, 1024);
+  EXPECT_EQ(tracker.full_pyramid_retries(), 0u);
+  EXPECT_GE(stats.total, 300u);
+  EXPECT_GT(stats.fraction(), 0.95) << stats.within << " / " << stats.total;
+}
+
+TEST(KltPrediction, TheDefaultYamlSettingsRecoverAFarOffPredictionWithTheWholePyramid) {
+  SyntheticScene scene({1024, 128, 5.0, 3});
+  const double k = 30.0;
+  DefaultParams params(klt_param_specs(), default_yaml_klt());
+  KltTracker tracker = make_klt_tracker(params.params());
+  const FrameImage a = make_frame(1, scene.render(0, 0, 1.0, 1)), b = make_frame(2, scene.render(k, 0, 1.0, 2));
+  const lvo_frame_view f = frame_view(1024, 128, nullptr);
+  const lvo_motion_hint h = hint_of(yaw_by_columns(k - 22.0, 1024));  // 22 px short: beyond a 15 px window
+  const auto stats = lvo::test::displacement_stats(tracker.match(a, b, MotionPrediction(f, &h)), k, 0, 0.5, 1024);
+  EXPECT_EQ(tracker.full_pyramid_retries(), 1u);
+  EXPECT_GE(stats.total, 300u);
   EXPECT_GT(stats.fraction(), 0.95) << stats.within << " / " << stats.total;
 }
 
