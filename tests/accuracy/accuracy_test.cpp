@@ -38,7 +38,9 @@ constexpr int kHallwayScans = 40;   // hallway walk: 4 s from standing straight 
 constexpr double kFactor = 1.5, kFloorT_m = 0.003, kFloorR_deg = 0.03;
 
 // Per-step RMSE on the urban walk (`lvo sim --scene urban --trajectory walk --scans 40 --seed 1`).
-// Measured 2026-12-13 17:05 UTC (commit 84dc076) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
+// Measured 2026-12-13 (17:05 UTC, commit 84dc076; combined, default, geometry_only and
+// klt_ambient_p2plane again at 19:50 UTC after the first-step deskew and default.yaml's faster
+// KLT/p2plane settings, commit dc5f1ae) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
 // --gtest_filter='Configs/Shipped.*'` (prints these rows), Release build.
 struct Measured {
   const char* config;
@@ -48,11 +50,11 @@ constexpr Measured kMeasured[] = {
     {"brisk_ambient", 0.0252, 0.590},
     {"brisk_intensity", 0.0204, 0.745},
     {"brisk_range", 0.0402, 0.717},
-    {"combined", 0.0092, 0.125},
-    {"default", 0.0052, 0.113},
-    {"geometry_only", 0.0063, 0.101},
+    {"combined", 0.0080, 0.102},
+    {"default", 0.0048, 0.077},
+    {"geometry_only", 0.0058, 0.062},
     {"klt_ambient", 0.0232, 0.642},
-    {"klt_ambient_p2plane", 0.0052, 0.113},
+    {"klt_ambient_p2plane", 0.0048, 0.077},
     {"klt_intensity", 0.0244, 0.627},
     {"klt_range", 0.0497, 0.502},
     {"orb_ambient", 0.0245, 0.586},
@@ -148,13 +150,13 @@ INSTANTIATE_TEST_SUITE_P(Configs, Shipped, ::testing::ValuesIn(shipped_configs()
 // alone does not slide (door recesses, window piers, radiators, lamps and the end walls in view
 // pin the axis; docs/ACCURACY.md), so every config listed is held to its measured along-corridor
 // error. The sliding is asserted on the hallway below.
-// Measured 2026-12-13 17:05 UTC (commit 84dc076), --gtest_filter='Configs/Corridor.*'.
+// Measured 2026-12-13 19:50 UTC (commit dc5f1ae), --gtest_filter='Configs/Corridor.*'.
 constexpr double kFloorAlong_m = 0.02;
 constexpr Measured kCorridorMeasured[] = {
-    {"geometry_only", -0.0657, 0},
-    {"klt_ambient_p2plane", -0.0879, 0},
-    {"combined", -0.3045, 0},
-    {"default", -0.0879, 0},
+    {"geometry_only", -0.0688, 0},
+    {"klt_ambient_p2plane", -0.0312, 0},
+    {"combined", -0.3113, 0},
+    {"default", -0.0312, 0},
 };
 
 class Corridor : public ::testing::TestWithParam<fs::path> {};
@@ -193,16 +195,16 @@ INSTANTIATE_TEST_SUITE_P(Configs, Corridor, ::testing::ValuesIn(corridor_configs
 // the maximum range). Geometry cannot observe the motion along it: geometry_only (p2plane,
 // feature_weight 0, seeded by constant velocity) must lose more than kSlideFraction of the path
 // along the axis, while the image-feature pipelines keep their measured along-axis error (bound
-// as for the ring: 1.5 x |measured| + 0.02 m). Measured 2026-12-13 18:40 UTC (commit 41ad916)
+// as for the ring: 1.5 x |measured| + 0.02 m). Measured 2026-12-13 19:50 UTC (commit dc5f1ae)
 // with LVO_ACCURACY_PRINT=1 --gtest_filter='Configs/Hallway.*', Release build; GT path 4.40 m.
-// geometry_only's row is for the record: it is held to the fraction (measured -91.1 %: it keeps
+// geometry_only's row is for the record: it is held to the fraction (measured -93.6 %: it keeps
 // the near-zero speed of the first steps from standing), not to the row.
 constexpr double kSlideFraction = 0.5;
 constexpr Measured kHallwayMeasured[] = {
-    {"geometry_only", -4.0071, 0},        // -91.1 % of the path
-    {"klt_ambient_p2plane", -0.0763, 0},  // -1.7 %, bound 0.134 m (3.0 %)
-    {"combined", -0.0237, 0},             // -0.5 %, bound 0.056 m (1.3 %)
-    {"default", -0.0763, 0},              // -1.7 %, bound 0.134 m (3.0 %)
+    {"geometry_only", -4.1201, 0},        // -93.6 % of the path
+    {"klt_ambient_p2plane", -0.0464, 0},  // -1.1 %, bound 0.090 m (2.0 %)
+    {"combined", -0.0250, 0},             // -0.6 %, bound 0.058 m (1.3 %)
+    {"default", -0.0464, 0},              // -1.1 %, bound 0.090 m (2.0 %)
 };
 
 class Hallway : public ::testing::TestWithParam<fs::path> {};
