@@ -264,8 +264,8 @@ namespace {
 // runner.deskew_two_pass (both scans deskewed again with the solved step and the velocity change
 // within each sweep, the step solved again) cuts the per-step rotation error of the default graph.
 // Measured on the 40-scan walk (2026-12-13): 0.077 -> 0.060 deg, 4.8 -> 3.5 mm; asserted: at least
-// 15 % lower rotation error. (Over the 1240-scan loop it also lowers the per-step error, 0.139 ->
-// 0.110 deg, but its ATE and drift are worse: docs/ACCURACY.md.)
+// 15 % lower rotation error. (Over the 1240-scan loop it also lowers the per-step error, 0.138 ->
+// 0.111 deg, but the corridor loop drifts more: docs/ACCURACY.md.)
 TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
   const fs::path seq = sequence("urban", "walk", kWalkScans);
   lvo::test::TempDir dir("lvo_two_pass");
