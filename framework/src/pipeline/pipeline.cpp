@@ -365,7 +365,7 @@ struct Pipeline::Impl {
         switch (s.config->kind) {
           case NodeKind::Projector: break;
           case NodeKind::Frontend: {
-          if (!frontends) break;
+            if (!frontends) break;
             NodeState& image_node = state(s.config->inputs.at("image").front());
             if (image_node.produced && image_node.frame_prev.valid()) run_frontend(s, image_node, hint, ref, scan, r);
             break;
@@ -403,8 +403,8 @@ struct Pipeline::Impl {
   /// - With runner.deskew_two_pass, every step: the change of the velocity within the reference's
   ///   sweep from the sweeps before and after it (central difference of their means; the one
   ///   after is this scan's, estimated by the first pass), and within this scan's from its
-  ///   reference's to its own (one-sided). Neighbouring velocities are each in their own scan's
-  ///   frame; between scans that turn ~1 deg the difference is negligible here.
+  ///   reference's to its own (one-sided); each difference is taken after rotating the
+  ///   neighbour's velocity into the sweep's own frame.
   /// Returns the scan now current (the first pass's if the second fails).
   std::shared_ptr<const LidarScan> solve_again_deskewed(bool consecutive, double dt_s,
                                                         const std::shared_ptr<const LidarScan>& raw,
