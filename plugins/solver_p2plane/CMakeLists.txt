@@ -6,6 +6,7 @@ add_library(lvo_p2plane_core STATIC
   src/beam_model.cpp
   src/plane_normals.cpp
   src/dense_samples.cpp
+  src/sweep_timing.cpp
   src/sweep_undo.cpp
   src/current_sweep.cpp
   src/point_to_plane_solver.cpp)

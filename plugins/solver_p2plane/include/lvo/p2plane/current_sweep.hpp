@@ -14,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include "lvo/p2plane/sweep_timing.hpp"
+
 namespace lvo::p2plane {
 
 class CurrentSweep {
@@ -32,10 +34,10 @@ class CurrentSweep {
   const Eigen::Vector3d& linear_correction() const { return dv_; }
 
   /// Staggered column and firing time (s after the scan time) of destaggered pixel (row, col).
-  std::size_t column(int row, int col) const;
-  double tau_s(std::size_t column) const { return tau_s_[column]; }
+  std::size_t column(int row, int col) const { return timing_.column(row, col); }
+  double tau_s(std::size_t column) const { return timing_.tau_s(column); }
   /// Firing time of the last column.
-  double duration_s() const { return tau_s_.empty() ? 0.0 : tau_s_.back(); }
+  double duration_s() const { return timing_.duration_s(); }
 
   /// p (deskewed with the applied velocity) redone with applied + correction.
   Eigen::Vector3d redo(const Eigen::Vector3d& p, std::size_t column) const { return A_[column] * p + b_[column]; }
@@ -43,22 +45,19 @@ class CurrentSweep {
   Eigen::Vector3d redo_at(const Eigen::Vector3d& p, double tau_s) const;
   /// The translation of the point fired at tau: p' minus this is the rotated raw point, which the
   /// rotation Jacobian needs.
-  Eigen::Vector3d linear_part(double tau_s) const { return (v_ + dv_) * tau_s + cv_ * bend_s2(tau_s); }
+  Eigen::Vector3d linear_part(double tau_s) const {
+    return (applied_.linear_m_per_s + dv_) * tau_s + applied_.linear_change_m_per_s2 * timing_.bend_s2(tau_s);
+  }
 
  private:
-  double bend_s2(double tau_s) const { return 0.5 * tau_s * (tau_s - sweep_s_); }
   /// Exp(angular * tau_m + change * b(tau_m)) for every staggered column m.
   void rotations_about(const Eigen::Vector3d& angular_rad_per_s, std::vector<Eigen::Matrix3d>& R) const;
 
   bool active_ = false;
-  int width_ = 0;
-  Eigen::Vector3d w_ = Eigen::Vector3d::Zero(), v_ = Eigen::Vector3d::Zero();
+  SweepTiming timing_;
+  SweepMotion applied_;  ///< what the host deskewed with
   Eigen::Vector3d dw_ = Eigen::Vector3d::Zero(), dv_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d cw_ = Eigen::Vector3d::Zero(), cv_ = Eigen::Vector3d::Zero();  ///< applied change
-  double sweep_s_ = 0.0;  ///< D: the last column's firing time
-  std::vector<int> shift_;
-  std::vector<double> tau_s_;
-  std::vector<Eigen::Matrix3d> R_applied_;  ///< Exp(w tau_m)
+  std::vector<Eigen::Matrix3d> R_applied_;  ///< the applied rotation of every staggered column
   std::vector<Eigen::Matrix3d> A_;
   std::vector<Eigen::Vector3d> b_;
 };

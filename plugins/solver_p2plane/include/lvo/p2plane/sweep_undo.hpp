@@ -1,14 +1,15 @@
 #pragma once
 // The host's motion deskew of the previous scan, undone for the association. Deskewed xyz are
 // the geometry in the scan-time frame (what the residuals need), but the organized grid is the
-// MEASUREMENT grid: a point lies on its pixel's ray only as fired. The host moved the point fired
-// tau s after the scan time by p_d = Exp(angular * tau + angular_change * b) p + linear * tau +
-// linear_change * b, b = tau (tau - D) / 2 (abi.h deskew_velocity_prev, deskew_change_prev);
-// undoing that for the pixel's column maps a query back onto the grid.
+// MEASUREMENT grid: a point lies on its pixel's ray only as fired. Undoing the host's motion
+// (sweep_timing.hpp; abi.h deskew_velocity_prev, deskew_change_prev) for the pixel's column
+// maps a query back onto the grid.
 #include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "lvo/p2plane/sweep_timing.hpp"
 
 namespace lvo::p2plane {
 
@@ -25,22 +26,15 @@ class SweepUndo {
   /// The point as it was fired (sensor frame at its firing time) from deskewed p_d at (row, col).
   Eigen::Vector3f fired(const Eigen::Vector3f& p_d, int row, int col) const {
     if (!active_) return p_d;
-    const std::size_t m = staggered_column(row, col);
+    const std::size_t m = timing_.column(row, col);
     return R_scan_column_[m].transpose() * (p_d - t_scan_column_[m]);
   }
 
  private:
-  std::size_t staggered_column(int row, int col) const {
-    int m = (col - shift_[static_cast<std::size_t>(row)]) % width_;
-    if (m < 0) m += width_;
-    return static_cast<std::size_t>(m);
-  }
-
   bool active_ = false;
-  int width_ = 0;
-  std::vector<int> shift_;
-  std::vector<Eigen::Matrix3f> R_scan_column_;  ///< per staggered column: Exp(angular * tau)
-  std::vector<Eigen::Vector3f> t_scan_column_;  ///< linear * tau
+  SweepTiming timing_;
+  std::vector<Eigen::Matrix3f> R_scan_column_;  ///< per staggered column: the host's rotation
+  std::vector<Eigen::Vector3f> t_scan_column_;  ///< ... and translation
 };
 
 }  // namespace lvo::p2plane
