@@ -119,20 +119,15 @@ if [[ $skip != *ablation* ]]; then
   compare "$work/ablation" "$loop" "${abl[@]}"
   sections+=("ablation|$work/ablation|$loop")
 fi
-if [[ $skip != *corridor* ]]; then
-  corr=$(simulate corridor loop "$corr_n")
-  cc=()
-  for c in geometry_only klt_ambient klt_ambient_p2plane combined default; do [ -f "configs/$c.yaml" ] && cc+=("configs/$c.yaml"); done
-  compare "$work/corridor" "$corr" "${cc[@]}"
-  sections+=("corridor|$work/corridor|$corr")
-fi
-if [[ $skip != *hallway* ]]; then
-  hall=$(simulate hallway walk "$hall_n")
-  hc=()
-  for c in geometry_only klt_ambient klt_ambient_p2plane combined default; do [ -f "configs/$c.yaml" ] && hc+=("configs/$c.yaml"); done
-  compare "$work/hallway" "$hall" "${hc[@]}"
-  sections+=("hallway|$work/hallway|$hall")
-fi
+degenerate_section() {  # table scene trajectory scans: geometry alone vs the feature pipelines
+  local input configs=() c
+  input=$(simulate "$2" "$3" "$4")
+  for c in geometry_only klt_ambient klt_ambient_p2plane combined default; do [ -f "configs/$c.yaml" ] && configs+=("configs/$c.yaml"); done
+  compare "$work/$1" "$input" "${configs[@]}"
+  sections+=("$1|$work/$1|$input")
+}
+if [[ $skip != *corridor* ]]; then degenerate_section corridor corridor loop "$corr_n"; fi
+if [[ $skip != *hallway* ]]; then degenerate_section hallway hallway walk "$hall_n"; fi
 
 machine="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores; $(. /etc/os-release && echo "$PRETTY_NAME")"
 btype=$(sed -n 's/^CMAKE_BUILD_TYPE:STRING=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
