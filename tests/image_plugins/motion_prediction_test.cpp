@@ -152,32 +152,42 @@ TEST_P(WindowedMatching, AWrongPredictionFallsBackToAllPairs) {
 INSTANTIATE_TEST_SUITE_P(Frontends, WindowedMatching, ::testing::Values(true, false),
                          [](const auto& info) { return info.param ? "orb" : "brisk"; });
 
-TEST(KltPrediction, FollowsALargeMotionFromThePredictionWithoutTheCoarseLevels) {
+/// KLT (parameter overrides `numbers`) between two synthetic frames shift_px columns (yaw)
+/// apart, the host predicting predicted_px: how many tracks moved by the true shift.
+struct KltRun {
+  lvo::test::DisplacementStats stats;
+  std::size_t full_pyramid_retries = 0;
+  double detect_ms = 0.0;
+};
+KltRun track_predicted_yaw(const std::map<std::string, double>& numbers, double shift_px, double predicted_px) {
   SyntheticScene scene({1024, 128, 5.0, 3});
-  const double k = 60.0;  // beyond what 1 level (+-20 px) follows from zero motion
-  DefaultParams params(klt_param_specs(), {{"predicted_pyramid_levels", 1.0}});
+  DefaultParams params(klt_param_specs(), numbers);
   KltTracker tracker = make_klt_tracker(params.params());
-  const FrameImage a = make_frame(1, scene.render(0, 0, 1.0, 1)), b = make_frame(2, scene.render(k, 0, 1.0, 2));
+  const FrameImage a = make_frame(1, scene.render(0, 0, 1.0, 1)), b = make_frame(2, scene.render(shift_px, 0, 1.0, 2));
   const lvo_frame_view f = frame_view(1024, 128, nullptr);
-  const lvo_motion_hint h = hint_of(yaw_by_columns(k - 2.0, 1024));
-  const auto stats = lvo::test::displacement_stats(tracker.match(a, b, MotionPrediction(f, &h)), k, 0, 0.5, 1024);
-  EXPECT_GE(stats.total, 200u);
-  EXPECT_GT(stats.fraction(), 0.95) << stats.within << " / " << stats.total;
-  EXPECT_GT(tracker.detect_ms(), 0.0);
+  const lvo_motion_hint h = hint_of(yaw_by_columns(predicted_px, 1024));
+  KltRun run;
+  run.stats = lvo::test::displacement_stats(tracker.match(a, b, MotionPrediction(f, &h)), shift_px, 0, 0.5, 1024);
+  run.full_pyramid_retries = tracker.full_pyramid_retries();
+  run.detect_ms = tracker.detect_ms();
+  return run;
+}
+
+TEST(KltPrediction, FollowsALargeMotionFromThePredictionWithoutTheCoarseLevels) {
+  const double k = 60.0;  // beyond what 1 level (+-20 px) follows from zero motion
+  const KltRun run = track_predicted_yaw({{"predicted_pyramid_levels", 1.0}}, k, k - 2.0);
+  EXPECT_GE(run.stats.total, 200u);
+  EXPECT_GT(run.stats.fraction(), 0.95) << run.stats.within << " / " << run.stats.total;
+  EXPECT_GT(run.detect_ms, 0.0);
 }
 
 TEST(KltPrediction, AFarOffPredictionFallsBackToTheWholePyramid) {
-  SyntheticScene scene({1024, 128, 5.0, 3});
+  // predicted_pyramid_levels 0: LK follows ~10 px from the start
   const double k = 30.0;
-  DefaultParams params(klt_param_specs());  // predicted_pyramid_levels 0: LK follows ~10 px from the start
-  KltTracker tracker = make_klt_tracker(params.params());
-  const FrameImage a = make_frame(1, scene.render(0, 0, 1.0, 1)), b = make_frame(2, scene.render(k, 0, 1.0, 2));
-  const lvo_frame_view f = frame_view(1024, 128, nullptr);
-  const lvo_motion_hint h = hint_of(yaw_by_columns(k - 22.0, 1024));  // 22 px short
-  const auto stats = lvo::test::displacement_stats(tracker.match(a, b, MotionPrediction(f, &h)), k, 0, 0.5, 1024);
-  EXPECT_EQ(tracker.full_pyramid_retries(), 1u);
-  EXPECT_GE(stats.total, 200u);
-  EXPECT_GT(stats.fraction(), 0.95) << stats.within << " / " << stats.total;
+  const KltRun run = track_predicted_yaw({}, k, k - 22.0);  // 22 px short
+  EXPECT_EQ(run.full_pyramid_retries, 1u);
+  EXPECT_GE(run.stats.total, 200u);
+  EXPECT_GT(run.stats.fraction(), 0.95) << run.stats.within << " / " << run.stats.total;
 }
 
 // configs/default.yaml (and klt_ambient_p2plane.yaml) run KLT with these settings: 400 tracks,
@@ -190,31 +200,19 @@ std::map<std::string, double> default_yaml_klt() {
 }
 
 TEST(KltPrediction, TheDefaultYamlSettingsFollowAPredictionAFewPixelsOffAtFullResolution) {
-  SyntheticScene scene({1024, 128, 5.0, 3});
   const double k = 30.0;
-  DefaultParams params(klt_param_specs(), default_yaml_klt());
-  KltTracker tracker = make_klt_tracker(params.params());
-  const FrameImage a = make_frame(1, scene.render(0, 0, 1.0, 1)), b = make_frame(2, scene.render(k, 0, 1.0, 2));
-  const lvo_frame_view f = frame_view(1024, 128, nullptr);
-  const lvo_motion_hint h = hint_of(yaw_by_columns(k - 3.0, 1024));  // 3 px short
-  const auto stats = lvo::test::displacement_stats(tracker.match(a, b, MotionPrediction(f, &h)), k, 0, 0.5, 1024);
-  EXPECT_EQ(tracker.full_pyramid_retries(), 0u);
-  EXPECT_GE(stats.total, 300u);
-  EXPECT_GT(stats.fraction(), 0.95) << stats.within << " / " << stats.total;
+  const KltRun run = track_predicted_yaw(default_yaml_klt(), k, k - 3.0);  // 3 px short
+  EXPECT_EQ(run.full_pyramid_retries, 0u);
+  EXPECT_GE(run.stats.total, 300u);
+  EXPECT_GT(run.stats.fraction(), 0.95) << run.stats.within << " / " << run.stats.total;
 }
 
 TEST(KltPrediction, TheDefaultYamlSettingsRecoverAFarOffPredictionWithTheWholePyramid) {
-  SyntheticScene scene({1024, 128, 5.0, 3});
   const double k = 30.0;
-  DefaultParams params(klt_param_specs(), default_yaml_klt());
-  KltTracker tracker = make_klt_tracker(params.params());
-  const FrameImage a = make_frame(1, scene.render(0, 0, 1.0, 1)), b = make_frame(2, scene.render(k, 0, 1.0, 2));
-  const lvo_frame_view f = frame_view(1024, 128, nullptr);
-  const lvo_motion_hint h = hint_of(yaw_by_columns(k - 22.0, 1024));  // 22 px short: beyond a 15 px window
-  const auto stats = lvo::test::displacement_stats(tracker.match(a, b, MotionPrediction(f, &h)), k, 0, 0.5, 1024);
-  EXPECT_EQ(tracker.full_pyramid_retries(), 1u);
-  EXPECT_GE(stats.total, 300u);
-  EXPECT_GT(stats.fraction(), 0.95) << stats.within << " / " << stats.total;
+  const KltRun run = track_predicted_yaw(default_yaml_klt(), k, k - 22.0);  // 22 px short: beyond a 15 px window
+  EXPECT_EQ(run.full_pyramid_retries, 1u);
+  EXPECT_GE(run.stats.total, 300u);
+  EXPECT_GT(run.stats.fraction(), 0.95) << run.stats.within << " / " << run.stats.total;
 }
 
 TEST(CorrespondenceBuffer, PublishesDetectAndMatchMilliseconds) {
