@@ -45,7 +45,11 @@ nodes:
     # 0.1203 deg per step). Not 5: a hard step of the corridor loop then ends 5-6 deg off. The
     # sample strides stay: row_stride 3 or col_stride 6 save about 1 ms but cost 7 % of the
     # per-step translation error on the walk (row_stride 3: 17 % on the 1240-scan loop).
-    params: {max_iterations: 6}
+    # Normals from neighbours at least 10 cm apart: near the sensor adjacent pixels are mm apart
+    # and their range noise scatters the normals (corridor loop: 5.5 -> 4.2 mm per step, drift
+    # 0.97 -> 0.58 %; hallway along the axis -1.4 -> -0.7 %; urban walk 8.2 -> 8.1 mm, same
+    # rotation; loop 5.3 -> 4.6 mm but drift 0.82 -> 0.92 %).
+    params: {max_iterations: 6, normal_min_baseline_m: 0.1}
     inputs: {inliers: inliers}
 runner:
   deskew: true       # undistort each scan for the motion during its sweep; p2plane refines that motion

@@ -40,7 +40,8 @@ constexpr double kFactor = 1.5, kFloorT_m = 0.003, kFloorR_deg = 0.03;
 // Per-step RMSE on the urban walk (`lvo sim --scene urban --trajectory walk --scans 40 --seed 1`).
 // Measured 2026-12-13 (17:05 UTC, commit 84dc076; combined, default, geometry_only and
 // klt_ambient_p2plane again at 19:50 UTC after the first-step deskew and default.yaml's faster
-// KLT/p2plane settings, commit dc5f1ae) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
+// KLT/p2plane settings, commit dc5f1ae; default and klt_ambient_p2plane at 20:20 UTC with
+// normal_min_baseline_m 0.1) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
 // --gtest_filter='Configs/Shipped.*'` (prints these rows), Release build.
 struct Measured {
   const char* config;
@@ -51,10 +52,10 @@ constexpr Measured kMeasured[] = {
     {"brisk_intensity", 0.0204, 0.745},
     {"brisk_range", 0.0402, 0.717},
     {"combined", 0.0080, 0.102},
-    {"default", 0.0048, 0.077},
+    {"default", 0.0044, 0.081},
     {"geometry_only", 0.0058, 0.062},
     {"klt_ambient", 0.0232, 0.642},
-    {"klt_ambient_p2plane", 0.0048, 0.077},
+    {"klt_ambient_p2plane", 0.0044, 0.081},
     {"klt_intensity", 0.0244, 0.627},
     {"klt_range", 0.0497, 0.502},
     {"orb_ambient", 0.0245, 0.586},
@@ -150,13 +151,14 @@ INSTANTIATE_TEST_SUITE_P(Configs, Shipped, ::testing::ValuesIn(shipped_configs()
 // alone does not slide (door recesses, window piers, radiators, lamps and the end walls in view
 // pin the axis; docs/ACCURACY.md), so every config listed is held to its measured along-corridor
 // error. The sliding is asserted on the hallway below.
-// Measured 2026-12-13 19:50 UTC (commit dc5f1ae), --gtest_filter='Configs/Corridor.*'.
+// Measured 2026-12-13 19:50 UTC (commit dc5f1ae; default and klt_ambient_p2plane 20:20 UTC with
+// normal_min_baseline_m 0.1), --gtest_filter='Configs/Corridor.*'.
 constexpr double kFloorAlong_m = 0.02;
 constexpr Measured kCorridorMeasured[] = {
     {"geometry_only", -0.0688, 0},
-    {"klt_ambient_p2plane", -0.0312, 0},
+    {"klt_ambient_p2plane", 0.0128, 0},
     {"combined", -0.3113, 0},
-    {"default", -0.0312, 0},
+    {"default", 0.0128, 0},
 };
 
 class Corridor : public ::testing::TestWithParam<fs::path> {};
@@ -195,16 +197,17 @@ INSTANTIATE_TEST_SUITE_P(Configs, Corridor, ::testing::ValuesIn(corridor_configs
 // the maximum range). Geometry cannot observe the motion along it: geometry_only (p2plane,
 // feature_weight 0, seeded by constant velocity) must lose more than kSlideFraction of the path
 // along the axis, while the image-feature pipelines keep their measured along-axis error (bound
-// as for the ring: 1.5 x |measured| + 0.02 m). Measured 2026-12-13 19:50 UTC (commit dc5f1ae)
+// as for the ring: 1.5 x |measured| + 0.02 m). Measured 2026-12-13 19:50 UTC (commit dc5f1ae; default and
+// klt_ambient_p2plane 20:20 UTC)
 // with LVO_ACCURACY_PRINT=1 --gtest_filter='Configs/Hallway.*', Release build; GT path 4.40 m.
 // geometry_only's row is for the record: it is held to the fraction (measured -93.6 %: it keeps
 // the near-zero speed of the first steps from standing), not to the row.
 constexpr double kSlideFraction = 0.5;
 constexpr Measured kHallwayMeasured[] = {
     {"geometry_only", -4.1201, 0},        // -93.6 % of the path
-    {"klt_ambient_p2plane", -0.0464, 0},  // -1.1 %, bound 0.090 m (2.0 %)
+    {"klt_ambient_p2plane", 0.0090, 0},   // +0.2 %, bound 0.034 m (0.8 %)
     {"combined", -0.0250, 0},             // -0.6 %, bound 0.058 m (1.3 %)
-    {"default", -0.0464, 0},              // -1.1 %, bound 0.090 m (2.0 %)
+    {"default", 0.0090, 0},               // +0.2 %, bound 0.034 m (0.8 %)
 };
 
 class Hallway : public ::testing::TestWithParam<fs::path> {};
@@ -239,14 +242,12 @@ TEST_P(Hallway, GeometryAloneSlidesAlongTheAxisImageFeaturesDoNot) {
 
 INSTANTIATE_TEST_SUITE_P(Configs, Hallway, ::testing::ValuesIn(corridor_configs()), test_name);
 
-}  // namespace
-
-namespace {
 
 // The first scan has no estimate of its own sweep velocity: before the host deskewed it with the
 // first step's motion and solved that step again, the first step of the default pipeline was off
 // by 0.51 deg on the 100-scan walk (the hand-held sensor pitches within the sweep) while the
-// others were below 0.15 deg (0.507 deg on the 40-scan walk). After the fix: 0.076 deg.
+// others were below 0.15 deg (0.507 deg on the 40-scan walk). After the fix: 0.076 deg (0.071 with
+// normal_min_baseline_m 0.1).
 TEST(FirstStep, DefaultFirstStepIsAsGoodAsTheOthers) {
   const RunResult r = run_config(lvo::test::source_dir() / "configs" / "default.yaml", sequence("urban", "walk", kWalkScans));
   ASSERT_TRUE(r.ok);
@@ -257,13 +258,11 @@ TEST(FirstStep, DefaultFirstStepIsAsGoodAsTheOthers) {
   EXPECT_LT(first_deg, 0.2) << "the first step should be solved against a deskewed first scan";
 }
 
-}  // namespace
-
-namespace {
 
 // runner.deskew_two_pass (both scans deskewed again with the solved step and the velocity change
 // within each sweep, the step solved again) cuts the per-step rotation error of the default graph.
-// Measured on the 40-scan walk (2026-12-13): 0.077 -> 0.060 deg, 4.8 -> 3.5 mm; asserted: at least
+// Measured on the 40-scan walk (2026-12-13): 0.077 -> 0.060 deg, 4.8 -> 3.5 mm (0.081 -> 0.063 deg,
+// 4.4 -> 3.3 mm with normal_min_baseline_m 0.1); asserted: at least
 // 15 % lower rotation error. (Over the 1240-scan loop it also lowers the per-step error, 0.138 ->
 // 0.111 deg, but the corridor loop drifts more: docs/ACCURACY.md.)
 TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
