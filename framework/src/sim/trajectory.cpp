@@ -1,5 +1,6 @@
 #include "lvo/sim/trajectory.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -24,16 +25,43 @@ Eigen::Isometry3d pose_from(const Eigen::Vector3d& p, double yaw, double pitch, 
   return T;
 }
 
-/// Height of the ground under a walker: the ground averaged over a stride, so kerbs and stairs
-/// are climbed over a step rather than in a jump.
-double stride_ground(const Scene& scene, const RoundedPath& path, double s) {
-  double sum = 0;
-  for (const double ds : {-0.5, -0.25, 0.0, 0.25, 0.5}) {
-    const Eigen::Vector2d p = path.position(s + ds);
-    sum += scene.ground_height_m(p.x(), p.y());
+/// Height of the ground under a walker along the path: the ground averaged over a stride with a
+/// raised-cosine window 1 m wide, tabulated every centimetre of path and interpolated, so kerbs
+/// and stairs are climbed over a step, the sensor's height is continuous in time and its
+/// vertical velocity bounded (riser / tread times the walking speed on a staircase). An average of
+/// a few point samples would not do: each sample crossing a stair edge moves the sensor by a
+/// fraction of the riser in no time, centimetres that no within-sweep motion model describes.
+class GroundProfile {
+ public:
+  GroundProfile(const Scene& scene, const RoundedPath& path, double s_end_m) {
+    const int half = static_cast<int>(std::lround(0.5 * kWindow_m / kStep_m));
+    const int n = static_cast<int>(std::ceil((s_end_m - kStart_m) / kStep_m)) + 2;
+    std::vector<double> raw(static_cast<std::size_t>(n + 2 * half));
+    for (int i = 0; i < n + 2 * half; ++i) {
+      const Eigen::Vector2d p = path.position(kStart_m + (i - half) * kStep_m);
+      raw[static_cast<std::size_t>(i)] = scene.ground_height_m(p.x(), p.y());
+    }
+    std::vector<double> w(static_cast<std::size_t>(2 * half + 1));
+    double w_sum = 0;
+    for (int k = -half; k <= half; ++k) w_sum += w[static_cast<std::size_t>(k + half)] = 0.5 * (1.0 + std::cos(M_PI * k / (half + 1)));
+    z_.assign(static_cast<std::size_t>(n), 0.0);
+    for (int i = 0; i < n; ++i) {
+      double z = 0;
+      for (int k = 0; k <= 2 * half; ++k) z += w[static_cast<std::size_t>(k)] * raw[static_cast<std::size_t>(i + k)];
+      z_[static_cast<std::size_t>(i)] = z / w_sum;
+    }
   }
-  return sum / 5.0;
-}
+  double at(double s_m) const {
+    const double x = std::clamp((s_m - kStart_m) / kStep_m, 0.0, static_cast<double>(z_.size() - 1));
+    const auto i = std::min(static_cast<std::size_t>(x), z_.size() - 2);
+    const double f = x - static_cast<double>(i);
+    return z_[i] + f * (z_[i + 1] - z_[i]);
+  }
+
+ private:
+  static constexpr double kStep_m = 0.01, kWindow_m = 1.0, kStart_m = -1.0;
+  std::vector<double> z_;
+};
 
 /// The periodic part of carrying a sensor while walking: vertical bob at the step frequency,
 /// sway and yaw at half of it (left/right steps), slow drifts of the hands. All frequencies
@@ -113,7 +141,7 @@ Trajectory handheld_along(const Scene& scene, const std::vector<Eigen::Vector2d>
         },
         duration_s);
   }
-  const Scene* sc = &scene;
+  auto ground = std::make_shared<GroundProfile>(scene, *path, distance->at(duration_s) + 1.0);
   Trajectory traj;
   traj.name = loop ? "loop" : "walk";
   traj.handheld = true;
@@ -125,7 +153,7 @@ Trajectory handheld_along(const Scene& scene, const std::vector<Eigen::Vector2d>
     gait->at(t, lateral, vertical, yaw, pitch, roll);
     const Eigen::Vector2d left(-std::sin(heading), std::cos(heading));
     const Eigen::Vector2d xy = p + lateral * left;
-    const double z = stride_ground(*sc, *path, s) + hold_height_m + vertical;
+    const double z = ground->at(s) + hold_height_m + vertical;
     return pose_from({xy.x(), xy.y(), z}, heading + yaw, pitch, roll);
   };
   return traj;
@@ -138,7 +166,7 @@ Trajectory crawl_along(const Scene& scene, double duration_s, uint64_t seed) {
   const double v = 0.2;
   auto distance = std::make_shared<DistanceTable>(
       [v](double t) { return v * (t < 2.0 ? t / 2.0 : 1.0); }, duration_s);
-  const Scene* sc = &scene;
+  auto ground = std::make_shared<GroundProfile>(scene, *path, distance->at(duration_s) + 1.0);
   Trajectory traj;
   traj.name = "crawl";
   traj.T_world_sensor = [=](double t) {
@@ -148,7 +176,7 @@ Trajectory crawl_along(const Scene& scene, double duration_s, uint64_t seed) {
     // Engine/track vibration: small, fast; the mount rocks a little with the ground.
     const double pitch = 0.25 * kDeg * std::sin(2 * M_PI * 6.3 * t + phase) + 0.4 * kDeg * std::sin(2 * M_PI * 0.3 * t);
     const double roll = 0.2 * kDeg * std::sin(2 * M_PI * 4.1 * t + 2 * phase);
-    const double z = stride_ground(*sc, *path, s) + 1.0 + 0.004 * std::sin(2 * M_PI * 6.3 * t);
+    const double z = ground->at(s) + 1.0 + 0.004 * std::sin(2 * M_PI * 6.3 * t);
     return pose_from({p.x(), p.y(), z}, heading, pitch, roll);
   };
   return traj;
