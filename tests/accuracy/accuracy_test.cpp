@@ -63,11 +63,15 @@ constexpr Measured kMeasured[] = {
     {"orb_range", 0.0386, 1.382},
 };
 
+/// Part of the cache's folder names: bump it when `lvo sim`'s output changes, so a build folder
+/// with older recordings simulates them again (2: the walker's height follows a continuous ground).
+constexpr const char* kSimulatorRevision = "r2";
+
 /// The sequence `lvo sim --scene S --trajectory T --scans N --seed 1`, simulated once into the
 /// cache (a private folder renamed into place, so concurrent tests never see half a recording).
 fs::path sequence(const std::string& scene, const std::string& trajectory, int scans) {
   const fs::path root(LVO_ACCURACY_DATA_DIR);
-  const fs::path dir = root / (scene + "-" + trajectory + "-" + std::to_string(scans) + "-s1");
+  const fs::path dir = root / (scene + "-" + trajectory + "-" + std::to_string(scans) + "-s1-" + kSimulatorRevision);
   if (fs::exists(dir / "scan.pcap") && fs::exists(dir / "gt.tum")) return dir;
   fs::create_directories(root);
   const fs::path tmp = root / (dir.filename().string() + ".tmp" + std::to_string(::getpid()));
@@ -265,19 +269,27 @@ TEST(FirstStep, DefaultFirstStepIsAsGoodAsTheOthers) {
 // 4.4 -> 3.3 mm with normal_min_baseline_m 0.1); asserted: at least
 // 15 % lower rotation error. (Over the 1240-scan loop it also lowers the per-step error, 0.138 ->
 // 0.111 deg, but the corridor loop drifts more: docs/ACCURACY.md.)
-TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
-  const fs::path seq = sequence("urban", "walk", kWalkScans);
-  lvo::test::TempDir dir("lvo_two_pass");
+/// configs/default.yaml with `line` added to its runner section, written into `dir`.
+fs::path default_with_runner_line(const lvo::test::TempDir& dir, const std::string& line) {
   std::ifstream in(lvo::test::source_dir() / "configs" / "default.yaml");
   std::stringstream text;
   text << in.rdbuf();
   std::string yaml = text.str();
   const std::string key = "  deskew: true";
   const auto at = yaml.find(key);
-  ASSERT_NE(at, std::string::npos) << "configs/default.yaml should set runner.deskew: true";
-  yaml.insert(yaml.find('\n', at) + 1, "  deskew_two_pass: true\n");
-  const fs::path config = dir.path() / "default_two_pass.yaml";
+  EXPECT_NE(at, std::string::npos) << "configs/default.yaml should set runner.deskew: true";
+  if (at == std::string::npos) return {};
+  yaml.insert(yaml.find('\n', at) + 1, "  " + line + "\n");
+  const fs::path config = dir.path() / "default_variant.yaml";
   std::ofstream(config) << yaml;
+  return config;
+}
+
+TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
+  const fs::path seq = sequence("urban", "walk", kWalkScans);
+  lvo::test::TempDir dir("lvo_two_pass");
+  const fs::path config = default_with_runner_line(dir, "deskew_two_pass: true");
+  ASSERT_FALSE(config.empty());
   const RunResult one = run_config(lvo::test::source_dir() / "configs" / "default.yaml", seq);
   const RunResult two = run_config(config, seq);
   ASSERT_TRUE(one.ok && two.ok);
@@ -285,6 +297,25 @@ TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
               one.e.step.r_rmse_deg, two.e.step.t_rmse_m, two.e.step.r_rmse_deg);
   EXPECT_LT(two.e.step.r_rmse_deg, 0.85 * one.e.step.r_rmse_deg);
   EXPECT_LT(two.e.step.t_rmse_m, 1.2 * one.e.step.t_rmse_m);
+}
+
+// runner.fixed_lag_smoothing (each step solved again once the next is known, both sweeps deskewed
+// from the motion on either side) cuts the per-step rotation error of the default graph, and the
+// trajectory still has one pose per scan (run_config checks) although each is written a scan late.
+// Measured on the 40-scan walk (2026-12-13): 0.081 -> 0.046 deg, 4.4 -> 3.2 mm; asserted: at least 25 % lower rotation
+// error, translation not more than 20 % higher.
+TEST(FixedLagSmoothing, LowersTheDefaultPerStepRotationError) {
+  const fs::path seq = sequence("urban", "walk", kWalkScans);
+  lvo::test::TempDir dir("lvo_smoothing");
+  const fs::path config = default_with_runner_line(dir, "fixed_lag_smoothing: true");
+  ASSERT_FALSE(config.empty());
+  const RunResult causal = run_config(lvo::test::source_dir() / "configs" / "default.yaml", seq);
+  const RunResult smoothed = run_config(config, seq);
+  ASSERT_TRUE(causal.ok && smoothed.ok);
+  std::printf("default: step RMSE %.4f m / %.3f deg; with fixed_lag_smoothing %.4f m / %.3f deg\n",
+              causal.e.step.t_rmse_m, causal.e.step.r_rmse_deg, smoothed.e.step.t_rmse_m, smoothed.e.step.r_rmse_deg);
+  EXPECT_LT(smoothed.e.step.r_rmse_deg, 0.75 * causal.e.step.r_rmse_deg);
+  EXPECT_LT(smoothed.e.step.t_rmse_m, 1.2 * causal.e.step.t_rmse_m);
 }
 
 }  // namespace

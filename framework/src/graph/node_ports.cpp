@@ -93,6 +93,11 @@ const std::vector<host::ParamInfo>& runner_params() {
               "With deskew: once the step is solved, deskew both scans again with the motion it implies (the reference's "
               "sweep spans the step; the velocity changing within the sweep from the neighbouring sweeps') and solve the "
               "step again: a hand-held sensor's velocity changes within one sweep. One more lift/reject/solve per scan."),
+      boolean("fixed_lag_smoothing", false,
+              "With deskew: once the next scan is in, solve each step again with both sweeps deskewed by the motion on "
+              "either side of them (the mean over the sweep from the steps, its change from the neighbouring sweeps'), "
+              "so a turn or a pitch that changes within a sweep is not taken as motion. The trajectory is written one "
+              "scan late; one more lift/reject/solve per scan."),
       boolean("keyframes", false,
               "Match each scan against the last keyframe instead of the previous scan: no drift while standing still or creeping."),
       number("keyframe_max_translation_m", 1.0, 0.0, 1e3, "m", "With keyframes: a new keyframe once a scan is farther than this from the last."),

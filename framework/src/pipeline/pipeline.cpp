@@ -89,6 +89,10 @@ double firing_time_s(const LidarScan& scan, float u, float v) {
   return static_cast<double>(scan.pixel_timestamp_ns(row, col) - scan.timestamp_ns()) * 1e-9;
 }
 
+/// Fixed-lag smoothing's trust bounds on how far solving a step again may move it.
+constexpr double kMaxSmoothingCorrectionM = 0.2;
+constexpr double kMaxSmoothingCorrectionDeg = 2.0;
+
 double rotation_angle_deg(const Eigen::Matrix3d& R) {
   const double c = std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0);
   return std::acos(c) * 180.0 / M_PI;
@@ -128,6 +132,18 @@ struct Pipeline::Impl {
   Eigen::Matrix3d R_before_ref = Eigen::Matrix3d::Identity();  // rotation from the reference's frame to that sweep's
   Eigen::Matrix3d R_ref_anchor = Eigen::Matrix3d::Identity();  // this step's rotation (with velocity_ref_anchor)
   std::optional<SweepVelocity> sweep_correction;     // the solver's continuous-time estimate, this step
+  // runner.fixed_lag_smoothing: the last step as solved, to solve it again once the next is known.
+  struct KeptStep {
+    std::shared_ptr<const LidarScan> ref_raw, cur_raw;
+    std::vector<std::vector<lvo_correspondence_2d>> matches;  // per node: the frontends' matches
+    std::vector<char> matched;                                // per node: the frontend produced them
+    Eigen::Matrix4d T_ref_cur = Eigen::Matrix4d::Identity();
+    double dt_s = 0.0;
+    lvo_motion_hint hint{};
+    std::optional<SweepVelocity> velocity_before;              // mean velocity of the sweep before ref's (its frame)
+    Eigen::Matrix3d R_before_ref = Eigen::Matrix3d::Identity();  // rotation of the step from that sweep's scan to ref
+  };
+  std::optional<KeptStep> kept_step;
   uint64_t next_frame_id = 1;  // only project() touches it
   std::mutex spare_mutex;      // project() and step() may run on different threads
   std::vector<std::vector<ImageFrame>> spare_frames;
@@ -461,6 +477,95 @@ struct Pipeline::Impl {
     return cur_redo;
   }
 
+  /// The frontends' matches of this step, with what smoothing needs to solve it again later.
+  KeptStep keep_step(const std::shared_ptr<const LidarScan>& cur_raw, const StepResult& r, double dt_s,
+                     const lvo_motion_hint& hint) const {
+    KeptStep k;
+    k.ref_raw = scan_ref_raw;
+    k.cur_raw = cur_raw;
+    k.T_ref_cur = r.T_prev_cur;
+    k.dt_s = dt_s;
+    k.hint = hint;
+    k.matches.resize(nodes.size());
+    k.matched.assign(nodes.size(), 0);
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      if (!nodes[i].frontend) continue;
+      k.matches[i] = nodes[i].matches;
+      k.matched[i] = nodes[i].produced ? 1 : 0;
+    }
+    if (kept_step && kept_step->cur_raw == scan_ref_raw) {  // the sweep before this reference's is the kept step's
+      k.velocity_before = velocity_of_step(kept_step->T_ref_cur, kept_step->dt_s);
+      k.R_before_ref = kept_step->T_ref_cur.topLeftCorner<3, 3>();
+    }
+    return k;
+  }
+
+  /// Fixed-lag smoothing: the kept step (scan k-1 -> k) solved again now that this step (k -> k+1)
+  /// and this scan's sweep velocity are known. Both sweeps are deskewed with their mean velocity
+  /// from the steps (sweep k-1 spans step k-1 -> k, sweep k spans k -> k+1) and its change from
+  /// the sweeps on either side (central difference, each neighbour rotated into the sweep's own
+  /// frame; one-sided for the first). The causal deskew only had the previous sweep's velocity and
+  /// the solver's estimate of the current one, so a turn ending mid-sweep went into the step.
+  /// Sets r.T_prev_cur_previous_smoothed when the second solve succeeds and is plausible.
+  void smooth_previous_step(double dt_s, StepResult& r) {
+    if (!kept_step || kept_step->cur_raw != scan_ref_raw || !(kept_step->dt_s > 0.0) || !(dt_s > 0.0)) return;
+    const KeptStep& k = *kept_step;
+    if (!can_deskew(*k.ref_raw) || !can_deskew(*k.cur_raw)) return;
+    const Eigen::Matrix3d R_a = k.T_ref_cur.topLeftCorner<3, 3>();  // p_{k-1} = R_a p_k
+    const Eigen::Matrix3d R_b = r.T_prev_cur.topLeftCorner<3, 3>();  // p_k = R_b p_{k+1}
+    SweepVelocity v_a = velocity_of_step(k.T_ref_cur, k.dt_s);        // sweep k-1, frame k-1
+    SweepVelocity v_b = velocity_of_step(r.T_prev_cur, dt_s);         // sweep k, frame k
+    const SweepVelocity v_next = velocity_last.value_or(v_b);         // sweep k+1, frame k+1
+    const double dt_mean_s = 0.5 * (k.dt_s + dt_s);
+    if (k.velocity_before) {
+      const Eigen::Matrix3d R_ab = k.R_before_ref.transpose();  // sweep k-2's frame -> k-1's
+      v_a.angular_change_rad_per_s2 = (R_a * v_b.angular_rad_per_s - R_ab * k.velocity_before->angular_rad_per_s) / (2.0 * dt_mean_s);
+      v_a.linear_change_m_per_s2 = (R_a * v_b.linear_m_per_s - R_ab * k.velocity_before->linear_m_per_s) / (2.0 * dt_mean_s);
+    } else {
+      v_a.angular_change_rad_per_s2 = (R_a * v_b.angular_rad_per_s - v_a.angular_rad_per_s) / dt_mean_s;
+      v_a.linear_change_m_per_s2 = (R_a * v_b.linear_m_per_s - v_a.linear_m_per_s) / dt_mean_s;
+    }
+    v_b.angular_change_rad_per_s2 = (R_b * v_next.angular_rad_per_s - R_a.transpose() * v_a.angular_rad_per_s) / (2.0 * dt_mean_s);
+    v_b.linear_change_m_per_s2 = (R_b * v_next.linear_m_per_s - R_a.transpose() * v_a.linear_m_per_s) / (2.0 * dt_mean_s);
+
+    StepResult again;
+    again.has_step = true;
+    const std::shared_ptr<const LidarScan> ref = deskewed(k.ref_raw, v_a, again);
+    const std::shared_ptr<const LidarScan> cur = deskewed(k.cur_raw, v_b, again);
+    again.deskewed = true;
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      NodeState& s = nodes[i];
+      if (s.frontend) {
+        std::swap(s.matches, kept_step->matches[i]);
+        s.produced = kept_step->matched[i] != 0;
+      } else if (!s.projector) {
+        s.produced = false;
+      }
+    }
+    const SweepVelocity keep_ref = velocity_ref_applied, keep_cur = velocity_cur_applied;
+    const std::optional<SweepVelocity> keep_correction = sweep_correction;
+    velocity_ref_applied = v_a;
+    velocity_cur_applied = v_b;
+    run_nodes(*ref, *cur, k.hint, again, false);
+    velocity_ref_applied = keep_ref;
+    velocity_cur_applied = keep_cur;
+    sweep_correction = keep_correction;
+    for (size_t i = 0; i < nodes.size(); ++i)
+      if (nodes[i].frontend) std::swap(nodes[i].matches, kept_step->matches[i]);
+    r.times.deskew_ms += again.times.deskew_ms;
+    r.times.lift_ms += again.times.lift_ms;
+    r.times.reject_ms += again.times.reject_ms;
+    r.times.solve_ms += again.times.solve_ms;
+    if (!again.ok) return;
+    // Trust check: the sweeps' motion moves a step by tenths of a degree and millimetres; a
+    // second solve far from the first locked onto something else (keep the first).
+    const Eigen::Matrix4d dT = k.T_ref_cur.inverse() * again.T_prev_cur;
+    if (dT.topRightCorner<3, 1>().norm() > kMaxSmoothingCorrectionM ||
+        rotation_angle_deg(dT.topLeftCorner<3, 3>()) > kMaxSmoothingCorrectionDeg)
+      return;
+    r.T_prev_cur_previous_smoothed = again.T_prev_cur;
+  }
+
   StepResult step(ProjectedScan projected, const std::optional<Eigen::Matrix4d>& prediction) {
     const auto t_start = Clock::now();
     ProjectedScan::Data& in = *projected.data_;
@@ -547,6 +652,16 @@ struct Pipeline::Impl {
     } else if (r.deskewed) {
       velocity_last = velocity_cur_applied;
     }
+    if (config.runner.fixed_lag_smoothing) {
+      std::optional<KeptStep> kept;
+      if (r.ok && consecutive && dt_s > 0.0 && scan_ref_raw) kept = keep_step(in.scan, r, dt_s, hint);
+      if (kept) smooth_previous_step(dt_s, r);
+      if (kept && kept->velocity_before && r.T_prev_cur_previous_smoothed) {  // ... better from the smoothed step
+        kept->velocity_before = velocity_of_step(*r.T_prev_cur_previous_smoothed, kept_step->dt_s);
+        kept->R_before_ref = r.T_prev_cur_previous_smoothed->topLeftCorner<3, 3>();
+      }
+      kept_step = std::move(kept);
+    }
     scan_last = cur;
     scan_last_raw = in.scan;
     velocity_last_applied = velocity_cur_applied;
@@ -609,6 +724,7 @@ void Pipeline::reset() {
   impl_->velocity_last.reset();
   impl_->velocity_last_applied = impl_->velocity_ref_applied = SweepVelocity{};
   impl_->velocity_ref_anchor.reset();
+  impl_->kept_step.reset();
   for (NodeState& s : impl_->nodes) {
     s.frame_prev.invalidate();  // keeps the pixel buffers for the next sequence
     s.frame_cur.invalidate();

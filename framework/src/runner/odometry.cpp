@@ -26,6 +26,12 @@ ScanRecord Odometry::finish(ProjectedScan projected) {
     rec.step.T_prev_cur = predicted.value_or(Eigen::Matrix4d::Identity());
     spdlog::warn("scan {}: step failed ({}); using the constant-velocity prediction", rec.scan_index, rec.step.failure);
   }
+  if (rec.step.T_prev_cur_previous_smoothed && previous_ok_) {
+    T_world_sensor_ = T_world_previous_ * *rec.step.T_prev_cur_previous_smoothed;
+    rec.T_world_sensor_previous = T_world_sensor_;
+  }
+  T_world_previous_ = T_world_sensor_;
+  previous_ok_ = rec.status == "ok";
   T_world_sensor_ = T_world_sensor_ * rec.step.T_prev_cur;
   rec.T_world_sensor = T_world_sensor_;
   ++scans_;
@@ -36,7 +42,8 @@ ScanRecord Odometry::finish(ProjectedScan projected) {
 void Odometry::reset() {
   pipeline_.reset();
   motion_.reset();
-  T_world_sensor_ = Eigen::Matrix4d::Identity();
+  T_world_sensor_ = T_world_previous_ = Eigen::Matrix4d::Identity();
+  previous_ok_ = false;
   t_prev_s_ = 0;
   scans_ = 0;
 }

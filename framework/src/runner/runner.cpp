@@ -3,6 +3,8 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 
@@ -67,6 +69,14 @@ RunSummary run_odometry(const PipelineConfig& config, const RunOptions& options)
   // k+1 overlap the rest of scan k (same results); run_pipelined sizes OpenCV's pool.
   Odometry& odometry = *odometry_ptr;
   uint64_t produced = 0;
+  // With fixed-lag smoothing a pose is final one scan later: each is written when the next
+  // scan's record arrives (revised if it says so), the last one at the end, or on an error.
+  const bool hold_back = config.runner.fixed_lag_smoothing;
+  std::optional<std::pair<double, Eigen::Matrix4d>> held;
+  const auto write_held = [&] {
+    if (held) trajectory.write(held->first, held->second);
+    held.reset();
+  };
   const std::function<std::optional<ProjectedScan>()> produce = [&]() -> std::optional<ProjectedScan> {
     if (options.max_scans != 0 && produced >= options.max_scans) return std::nullopt;
     std::optional<LidarScan> scan = source->next();
@@ -79,13 +89,26 @@ RunSummary run_odometry(const PipelineConfig& config, const RunOptions& options)
     summary.pipeline_ms_total += rec.step.times.total_ms;
     if (rec.status == "ok") ++summary.steps_ok;
     if (rec.status == "fallback") ++summary.fallbacks;
-    trajectory.write(rec.timestamp_s, rec.T_world_sensor);
+    if (!hold_back) {
+      trajectory.write(rec.timestamp_s, rec.T_world_sensor);
+    } else {
+      if (held && rec.T_world_sensor_previous) held->second = *rec.T_world_sensor_previous;
+      write_held();
+      held.emplace(rec.timestamp_s, rec.T_world_sensor);
+    }
+    // (The map takes each scan at its pose as first estimated: smoothing moves it by millimetres.)
     if (map) map->insert(*odometry.pipeline().last_scan(), rec.T_world_sensor);
     diagnostics.write(rec.scan_index, rec.timestamp_s, rec.status, rec.step);
     ++summary.scans;
     progress.update(summary.scans, summary.fallbacks);
   };
-  run_pipelined<ProjectedScan>(options.threads, produce, consume);
+  try {
+    run_pipelined<ProjectedScan>(options.threads, produce, consume);
+  } catch (...) {
+    write_held();  // everything estimated so far is on disk
+    throw;
+  }
+  write_held();
   progress.finish();
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (summary.scans == 0) throw InputError(options.input_path + ": no complete scan in the input");

@@ -38,6 +38,7 @@ struct RunnerConfig {
   double max_step_rotation_deg = 90.0;  ///< a larger rotation is treated as a failure
   bool deskew = false;                  ///< undistort each scan's xyz for the motion during its sweep
   bool deskew_two_pass = false;         ///< with deskew: deskew both scans again with the solved step, solve again
+  bool fixed_lag_smoothing = false;     ///< with deskew: solve each step again once the next one is known
   bool keyframes = false;               ///< match against the last keyframe instead of the previous scan
   double keyframe_max_translation_m = 1.0;  ///< a new keyframe once the scan is this far from the last
   double keyframe_max_rotation_deg = 10.0;  ///< ... or has rotated this much from it

@@ -37,7 +37,10 @@ struct StepResult {
   bool deskewed = false;        ///< the scan's xyz were motion-deskewed before matching
   uint64_t keyframe_index = 0;  ///< scan_index of the reference this scan was matched against
   bool new_keyframe = false;    ///< this scan is the reference of the next step
-  StageTimes times;
+  /// runner.fixed_lag_smoothing: the PREVIOUS step (the scan before the last -> the last) solved
+  /// again now that this step's motion is known; replaces the one returned a scan ago.
+  std::optional<Eigen::Matrix4d> T_prev_cur_previous_smoothed;
+  StageTimes times;  ///< includes the smoothing pass
 };
 
 /// A scan with the images its projector nodes made of it: the first half of Pipeline::process.

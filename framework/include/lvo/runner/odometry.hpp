@@ -24,6 +24,9 @@ struct ScanRecord {
   std::string status;  ///< "first", "ok" or "fallback" (diagnostics.csv)
   StepResult step;     ///< for a fallback, step.T_prev_cur is the prediction actually used
   Eigen::Matrix4d T_world_sensor = Eigen::Matrix4d::Identity();
+  /// runner.fixed_lag_smoothing: the previous scan's pose, revised (step.T_prev_cur_previous_smoothed);
+  /// T_world_sensor already follows from it. Writers hold each pose back one scan for this.
+  std::optional<Eigen::Matrix4d> T_world_sensor_previous;
 };
 
 class Odometry {
@@ -48,6 +51,8 @@ class Odometry {
   Pipeline pipeline_;
   ConstantVelocity motion_;
   Eigen::Matrix4d T_world_sensor_ = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d T_world_previous_ = Eigen::Matrix4d::Identity();  // the scan before the last's pose
+  bool previous_ok_ = false;  // the last scan's step was "ok" (its pose may be revised)
   double t_prev_s_ = 0;
   uint64_t scans_ = 0;  // since the last reset
 };
