@@ -23,6 +23,7 @@
 # with fewer scans is the same lap walked faster), ACC_HALLWAY_SCANS (<= 540: the walk turns
 # round 70 m in), ACC_SKIP=grid,ablation,corridor,hallway (leave out),
 # ACC_REUSE=1 (keep existing comparisons: only redo the tables).
+# The simulations are cached by name only: delete $ACC_WORK/sim-* after `lvo sim` changes.
 # Time on the 2-core machine (2026-12-13, under load from other work): 7.3 min with the
 # simulations cached; simulating them costs ~12 CPU-minutes more (28 min wall at load 6-7).
 # Quick check: ACC_WORK=/tmp/q ACC_WALK_SCANS=15 ACC_LOOP_SCANS=20 ACC_CORRIDOR_SCANS=20
@@ -65,7 +66,7 @@ done
 
 gen=$work/configs  # the temporary variants, rebuilt from the shipped configs on every run
 rm -rf "$gen" && mkdir -p "$gen"
-variant() {  # NAME SOURCE [deskew] [keyframes] [p2plane]: SOURCE with those capabilities switched on
+variant() {  # NAME SOURCE [deskew] [keyframes] [p2plane] [smoothing]: SOURCE with those capabilities switched on
   local name=$1 src=$2 f=$gen/$1.yaml
   shift 2
   cp "$src" "$f"
@@ -76,6 +77,9 @@ variant() {  # NAME SOURCE [deskew] [keyframes] [p2plane]: SOURCE with those cap
         sed -i -E "/^  $cap:/d" "$f"
         sed -i "/^runner:/a\\  $cap: true" "$f" ;;
       p2plane) sed -i 's/plugin: umeyama/plugin: p2plane/' "$f" ;;
+      smoothing)
+        sed -i -E "/^  fixed_lag_smoothing:/d" "$f"
+        sed -i "/^runner:/a\\  fixed_lag_smoothing: true" "$f" ;;
       *) echo "unknown capability $cap" >&2; exit 2 ;;
     esac
   done
@@ -102,6 +106,7 @@ if [[ $skip != *grid* ]]; then
   for cfg in configs/{orb,brisk,klt}_{intensity,ambient,range}.yaml; do
     [ -f "$cfg" ] && grid+=("$(variant "$(basename "$cfg" .yaml)+deskew" "$cfg" deskew)")
   done
+  grid+=("$(variant default+smoothing configs/default.yaml smoothing)")
   compare "$work/grid" "$walk" "${grid[@]}"
   sections+=("grid|$work/grid|$walk")
 fi
@@ -115,7 +120,7 @@ if [[ $skip != *ablation* ]]; then
   abl+=("$(variant klt_ambient+deskew+keyframes "$base" deskew keyframes)"
         "$(variant klt_ambient+deskew+keyframes+p2plane "$base" deskew keyframes p2plane)")
   [ -f configs/combined.yaml ] && abl+=(configs/combined.yaml "$(variant combined+p2plane configs/combined.yaml p2plane)")
-  abl+=(configs/default.yaml)
+  abl+=(configs/default.yaml "$(variant default+smoothing configs/default.yaml smoothing)")
   compare "$work/ablation" "$loop" "${abl[@]}"
   sections+=("ablation|$work/ablation|$loop")
 fi
@@ -123,6 +128,7 @@ degenerate_section() {  # table scene trajectory scans: geometry alone vs the fe
   local input configs=() c
   input=$(simulate "$2" "$3" "$4")
   for c in geometry_only klt_ambient klt_ambient_p2plane combined default; do [ -f "configs/$c.yaml" ] && configs+=("configs/$c.yaml"); done
+  configs+=("$(variant default+smoothing configs/default.yaml smoothing)")
   compare "$work/$1" "$input" "${configs[@]}"
   sections+=("$1|$work/$1|$input")
 }
@@ -191,7 +197,8 @@ def features(label):  # what the config switches on, read from the copy that ran
     fr = re.findall(r"plugin:\s*(\w+)", text)
     solver = "p2plane" if "p2plane" in fr else "umeyama"
     runner = text[text.find("\nrunner:"):] if "\nrunner:" in text else ""
-    on = [k for k in ("deskew", "keyframes") if re.search(rf"^\s+{k}:\s*true", runner, re.M)]
+    on = [k.replace("fixed_lag_", "") for k in ("deskew", "keyframes", "fixed_lag_smoothing")
+          if re.search(rf"^\s+{k}:\s*true", runner, re.M)]
     p = re.search(r"pose:\s*\n(?:\s+.*\n)*?\s+params:\s*(\{[^}]*\})", text)
     extra = f" {p.group(1)}" if p and solver == "p2plane" else ""
     return ", ".join([solver + extra] + on)
