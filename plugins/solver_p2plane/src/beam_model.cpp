@@ -49,7 +49,7 @@ BeamModel::RowFit BeamModel::fit_row(const OrganizedCloud& cloud, int row, int c
     const std::size_t i = cloud.index(row, col);
     if (!cloud.is_valid(i)) continue;
     const Eigen::Vector3f p = sweep ? sweep->fired(cloud.point(i), row, col) : cloud.point(i);
-    const double h = std::hypot(double{p.x()}, double{p.y()});
+    const double h = std::sqrt(double{p.x()} * double{p.x()} + double{p.y()} * double{p.y()});
     if (!(h > kMinHorizontalM) || !std::isfinite(p.z())) continue;
     h_scratch_.push_back(h);
     z_scratch_.push_back(p.z());

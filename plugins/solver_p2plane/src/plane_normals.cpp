@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include <Eigen/Geometry>
 
@@ -21,16 +23,25 @@ void PlaneNormals::reset(const OrganizedCloud& cloud, const NormalOptions& optio
   if (options_.min_baseline_m > 0.0 && cloud.height > 1) {
     double sum = 0.0;
     int n = 0;
-    for (int c = 0; c < cloud.width; c += std::max(1, cloud.width / 64))
+    for (int c = 0; c < cloud.width; c += std::max(1, cloud.width / 64)) {
+      Eigen::Vector3f below = Eigen::Vector3f::Zero();  // the direction of row r + 1 of the last pair
+      bool below_known = false;
       for (int r = 0; r + 1 < cloud.height; ++r) {
         const std::size_t i = cloud.index(r, c), j = cloud.index(r + 1, c);
+        const bool known = below_known;
+        below_known = false;
         if (!cloud.is_valid(i) || !cloud.is_valid(j)) continue;
-        const Eigen::Vector3f a = cloud.point(i).normalized(), b = cloud.point(j).normalized();
+        const Eigen::Vector3f a = known ? below : cloud.point(i).normalized(), b = cloud.point(j).normalized();
+        below = b;
+        below_known = true;
         sum += std::atan2(a.cross(b).norm(), a.dot(b));
         ++n;
       }
+    }
     if (n > 0) row_angle_rad_ = static_cast<float>(sum / n);
   }
+  column_steps_.build(*this, column_angle_rad_);
+  row_steps_.build(*this, row_angle_rad_);
 }
 
 int PlaneNormals::step_for(float range_m, float angle_rad) const {
@@ -40,10 +51,66 @@ int PlaneNormals::step_for(float range_m, float angle_rad) const {
   return std::clamp(static_cast<int>(step), options_.step_px, options_.max_step_px);
 }
 
+void PlaneNormals::StepTable::build(const PlaneNormals& normals, float angle_rad) {
+  // step_for is non-increasing in the range (every operation in it is monotonic), so the range
+  // from which on the step is at most n is found by bisection over the positive floats (ordered
+  // like their bit patterns); lookups then return exactly what step_for returns. Ranges below
+  // min_range_m_ (where the quotient would approach the int limit) and odd options keep step_for.
+  exact_ = false;
+  count_ = 0;
+  first_ = normals.options_.step_px;
+  const double baseline_m = normals.options_.min_baseline_m;
+  if (!(baseline_m > 0.0) || !(angle_rad > 0.0f) || !std::isfinite(baseline_m) || !std::isfinite(angle_rad)) return;
+  min_range_m_ = static_cast<float>(2.0 * baseline_m / (2.0 * 1e6 * angle_rad));  // quotient <= 1e6 / 2 above
+  if (!(min_range_m_ > 0.0f) || !std::isfinite(min_range_m_)) return;
+  std::uint32_t min_bits = 0;
+  std::memcpy(&min_bits, &min_range_m_, sizeof min_bits);
+  for (int n = first_; n < normals.options_.max_step_px; ++n) {
+    if (count_ == kMaxThresholds) return;
+    auto at_most_n = [&](std::uint32_t bits) {
+      float r = 0.0f;
+      std::memcpy(&r, &bits, sizeof r);
+      return normals.step_for(r, angle_rad) <= n;
+    };
+    std::uint32_t lo = min_bits, hi = 0x7f800000u;  // +inf: step_px
+    if (at_most_n(lo)) {
+      hi = lo;
+    } else {
+      while (hi - lo > 1) {  // invariant: !at_most_n(lo), at_most_n(hi)
+        const std::uint32_t mid = lo + (hi - lo) / 2;
+        (at_most_n(mid) ? hi : lo) = mid;
+      }
+    }
+    std::memcpy(&threshold_m_[static_cast<std::size_t>(count_)], &hi, sizeof(float));
+    ++count_;
+  }
+  exact_ = true;
+}
+
 const Eigen::Vector3f* PlaneNormals::at(int row, int col) {
   const std::size_t i = cloud_.index(row, col);
   if (state_[i] == kUnknown) state_[i] = compute(row, col, normal_[i]) ? kPlanar : kNotPlanar;
   return state_[i] == kPlanar ? &normal_[i] : nullptr;
+}
+
+void PlaneNormals::prefetch(int row, int col) const {
+  const std::size_t i = cloud_.index(row, col);
+  __builtin_prefetch(normal_.data() + i);
+  if (state_[i] != kUnknown || !cloud_.is_valid(i)) return;
+  const float range = cloud_.range(i);
+  const int s_col = column_steps_.step(*this, range, column_angle_rad_), s_row = row_steps_.step(*this, range, row_angle_rad_);
+  auto touch = [&](int r, int c) {
+    if (r < 0 || r >= cloud_.height) return;
+    const std::size_t j = cloud_.index(r, cloud_.wrap_col(c));
+    __builtin_prefetch(cloud_.valid + j);
+    if (cloud_.range_m) __builtin_prefetch(cloud_.range_m + j);
+    __builtin_prefetch(cloud_.xyz_m + 3 * j);
+    __builtin_prefetch(cloud_.xyz_m + 3 * j + 2);
+  };
+  touch(row, col - s_col);
+  touch(row, col + s_col);
+  touch(row - s_row, col);
+  touch(row + s_row, col);
 }
 
 bool PlaneNormals::compute(int row, int col, Eigen::Vector3f& normal) const {
@@ -51,7 +118,7 @@ bool PlaneNormals::compute(int row, int col, Eigen::Vector3f& normal) const {
   if (!cloud_.is_valid(i)) return false;
   const Eigen::Vector3f p = cloud_.point(i);
   const float range = cloud_.range(i);
-  const int s_col = step_for(range, column_angle_rad_), s_row = step_for(range, row_angle_rad_);
+  const int s_col = column_steps_.step(*this, range, column_angle_rad_), s_row = row_steps_.step(*this, range, row_angle_rad_);
   // A neighbour continues the surface if it is valid and its range is within the jump fraction.
   auto neighbour = [&](int r, int c, Eigen::Vector3f& q) {
     if (r < 0 || r >= cloud_.height) return false;
@@ -74,10 +141,14 @@ bool PlaneNormals::compute(int row, int col, Eigen::Vector3f& normal) const {
   if (!(norm > 1e-12f)) return false;
   n /= norm;
   // Planarity: every neighbour used must lie on the plane through p.
+  const bool quick_accept = options_.plane_tolerance_fraction >= 0.0;
   auto on_plane = [&](bool has, const Eigen::Vector3f& q) {
     if (!has) return true;
     const Eigen::Vector3f d = q - p;
-    return std::abs(n.dot(d)) <= options_.plane_tolerance_m + options_.plane_tolerance_fraction * d.norm();
+    const float off = std::abs(n.dot(d));
+    // Within the fixed tolerance passes whatever the distance adds (no square root needed).
+    if (quick_accept && off <= options_.plane_tolerance_m) return true;
+    return off <= options_.plane_tolerance_m + options_.plane_tolerance_fraction * d.norm();
   };
   if (!on_plane(has_left, left) || !on_plane(has_right, right) || !on_plane(has_up, up) || !on_plane(has_down, down))
     return false;

@@ -15,6 +15,9 @@ namespace lvo::p2plane {
 namespace {
 
 using geometry::RigidMotion;
+/// Dynamic size up to the state dimension, without heap allocations.
+using MatrixX12 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 12, 12>;
+using VectorX12 = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 12, 1>;
 
 /// A tenth of a pixel's footprint at 10 m (6 mrad pixels): smaller steps keep the associations.
 constexpr double kReassociateStepM = 0.006;
@@ -60,52 +63,111 @@ void PointToPlaneSolver::associate(const RigidMotion& T, int stride) {
   const int wr = options_.window_rows, wc = options_.window_cols;
   const Eigen::Matrix3f R = T.R_prev_cur.cast<float>();
   const Eigen::Vector3f t = T.t_prev_cur.cast<float>();
-  for (std::size_t k = 0; k < samples_.size(); k += static_cast<std::size_t>(stride)) {
-    const Eigen::Vector3f s = R * sample_point(k).cast<float>() + t;  // the sample in the previous frame
-    int row = 0, col = 0;
-    double row_f = 0, col_f = 0;
-    if (!beams_.project(s.cast<double>(), row, col, row_f, col_f)) continue;
-    // A deskewed reference: the pixel is where s would have been measured, i.e. s moved back
-    // by the deskew of the column it projects to. One fixed-point step: the first guess is a few
-    // columns off, and the firing time changes by 0.1 ms per column.
-    if (prev_sweep_ && prev_sweep_->active() &&
-        !beams_.project(prev_sweep_->fired(s, row, col).cast<double>(), row, col, row_f, col_f))
-      continue;
-    // The previous point within the window closest to the RAY through s (projective
-    // association; no k-d tree). Not the 3D-nearest: range noise is along the beams, and picking
-    // the candidate whose noise brings it nearest to s would pull every residual towards zero at
-    // the current estimate, i.e. bias the result towards the seed.
-    const Eigen::Vector3f ray = s.normalized();
-    float best_d2 = std::numeric_limits<float>::infinity();
-    std::size_t best = 0;
-    bool found = false;
-    for (int r = std::max(0, row - wr); r <= std::min(prev_.height - 1, row + wr); ++r) {
-      for (int dc = -wc; dc <= wc; ++dc) {
-        const std::size_t j = prev_.index(r, prev_.wrap_col(col + dc));
-        if (!prev_.is_valid(j)) continue;
-        const Eigen::Vector3f d = prev_.point(j) - s;
-        const float d2 = d.squaredNorm();
-        if (d2 > max_d2) continue;
-        const float along = d.dot(ray);
-        const float off_ray2 = d2 - along * along;
-        if (off_ray2 < best_d2) best_d2 = off_ray2, best = j, found = true;
-      }
+  const bool deskewed = prev_sweep_ && prev_sweep_->active();
+  // In blocks of samples: the projections (arithmetic only) come first and prefetch the previous
+  // scan's pixels they will read; the window searches then find the best pixels and prefetch
+  // their normals' neighbourhoods; the normals and the interpolation come last. Short loops that
+  // each do one thing overlap better than one long branchy loop (and the prefetches gain a few
+  // per cent more). The arithmetic and the order of the associations are exactly those of a
+  // single loop, so the result is unchanged.
+  const std::size_t n = samples_.size(), step = static_cast<std::size_t>(stride);
+  std::size_t k = 0;
+  while (k < n) {
+    std::size_t m = 0;
+    for (; k < n && m < kAssociationBlock; k += step) {
+      const Eigen::Vector3f s = R * sample_point(k).cast<float>() + t;  // the sample in the previous frame
+      int row = 0, col = 0;
+      double row_f = 0, col_f = 0;
+      if (!beams_.project(s.cast<double>(), row, col, row_f, col_f)) continue;
+      // A deskewed reference: the pixel is where s would have been measured, i.e. s moved back
+      // by the deskew of the column it projects to. One fixed-point step: the first guess is a few
+      // columns off, and the firing time changes by 0.1 ms per column.
+      if (deskewed && !beams_.project(prev_sweep_->fired(s, row, col).cast<double>(), row, col, row_f, col_f)) continue;
+      Pending& p = pending_[m++];
+      p.s = s;
+      p.sample = static_cast<uint32_t>(k);
+      p.row = row;
+      p.col = col;
+      p.row_f = row_f;
+      p.col_f = col_f;
+      prefetch_window(row, col, row_f, col_f);
     }
-    if (!found) continue;
-    const int best_row = static_cast<int>(best / static_cast<std::size_t>(prev_.width));
-    const int best_col = static_cast<int>(best % static_cast<std::size_t>(prev_.width));
-    const Eigen::Vector3f* n = normals_.at(best_row, best_col);
-    if (!n) continue;
-    // Where the four pixels around the projection continue one surface, q is their bilinear
-    // interpolation at the projected position instead of the pixel's own point. Why: the
-    // normals are noisy, and with q a pixel centre the residual n . (s - q) contains
-    // dn . (tangential offset s - q), whose gradient pulls every sample towards its pixel
-    // centre, i.e. the estimate towards the motion that maps the pixel grid onto itself (no
-    // motion). On a plane the interpolated point lies on the plane near the ray of s.
-    Eigen::Vector3f q = prev_.point(best);
-    interpolate_at(row_f, col_f, q);
-    associations_.push_back({static_cast<uint32_t>(k), q.cast<double>(), n->cast<double>()});
+    for (std::size_t i = 0; i < m; ++i) {
+      Pending& p = pending_[i];
+      // The previous point within the window closest to the RAY through s (projective
+      // association; no k-d tree). Not the 3D-nearest: range noise is along the beams, and picking
+      // the candidate whose noise brings it nearest to s would pull every residual towards zero at
+      // the current estimate, i.e. bias the result towards the seed.
+      const Eigen::Vector3f& s = p.s;
+      const Eigen::Vector3f ray = s.normalized();
+      float best_d2 = std::numeric_limits<float>::infinity();
+      std::size_t best = 0;
+      bool found = false;
+      for (int r = std::max(0, p.row - wr); r <= std::min(prev_.height - 1, p.row + wr); ++r) {
+        for (int dc = -wc; dc <= wc; ++dc) {
+          const std::size_t j = prev_.index(r, prev_.wrap_col(p.col + dc));
+          if (!prev_.is_valid(j)) continue;
+          const Eigen::Vector3f d = prev_.point(j) - s;
+          const float d2 = d.squaredNorm();
+          if (d2 > max_d2) continue;
+          const float along = d.dot(ray);
+          const float off_ray2 = d2 - along * along;
+          if (off_ray2 < best_d2) best_d2 = off_ray2, best = j, found = true;
+        }
+      }
+      p.found = found;
+      if (!found) continue;
+      p.best_row = static_cast<int>(best / static_cast<std::size_t>(prev_.width));
+      p.best_col = static_cast<int>(best % static_cast<std::size_t>(prev_.width));
+      p.best = best;
+      normals_.prefetch(p.best_row, p.best_col);
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      const Pending& p = pending_[i];
+      if (!p.found) continue;
+      const Eigen::Vector3f* nrm = normals_.at(p.best_row, p.best_col);
+      if (!nrm) continue;
+      // Where the four pixels around the projection continue one surface, q is their bilinear
+      // interpolation at the projected position instead of the pixel's own point. Why: the
+      // normals are noisy, and with q a pixel centre the residual n . (s - q) contains
+      // dn . (tangential offset s - q), whose gradient pulls every sample towards its pixel
+      // centre, i.e. the estimate towards the motion that maps the pixel grid onto itself (no
+      // motion). On a plane the interpolated point lies on the plane near the ray of s.
+      Eigen::Vector3f q = prev_.point(p.best);
+      interpolate_at(p.row_f, p.col_f, q);
+      associations_.push_back({p.sample, q, *nrm});
+    }
   }
+}
+
+void PointToPlaneSolver::prefetch_window(int row, int col, double row_f, double col_f) const {
+  // The window's points and validity (the rows of the window; one or two lines each) ...
+  const int wr = options_.window_rows, wc = options_.window_cols;
+  for (int r = std::max(0, row - wr); r <= std::min(prev_.height - 1, row + wr); ++r) {
+    const std::size_t a = prev_.index(r, prev_.wrap_col(col - wc)), b = prev_.index(r, prev_.wrap_col(col + wc));
+    __builtin_prefetch(prev_.xyz_m + 3 * a);
+    __builtin_prefetch(prev_.xyz_m + 3 * b + 2);
+    __builtin_prefetch(prev_.valid + a);
+    __builtin_prefetch(prev_.valid + b);
+  }
+  // ... and the interpolation's 2x2 pixels (ranges and points of the second row).
+  const int r0 = static_cast<int>(std::floor(row_f));
+  const int c0 = static_cast<int>(std::floor(col_f));
+  if (r0 < 0 || r0 + 1 >= prev_.height) return;
+  for (int r = r0; r <= r0 + 1; ++r) {
+    const std::size_t a = prev_.index(r, prev_.wrap_col(c0)), b = prev_.index(r, prev_.wrap_col(c0 + 1));
+    if (prev_.range_m) {
+      __builtin_prefetch(prev_.range_m + a);
+      __builtin_prefetch(prev_.range_m + b);
+    }
+    if (r != row) {
+      __builtin_prefetch(prev_.xyz_m + 3 * a);
+      __builtin_prefetch(prev_.xyz_m + 3 * b + 2);
+      __builtin_prefetch(prev_.valid + a);
+      __builtin_prefetch(prev_.valid + b);
+    }
+  }
+  normals_.prefetch_state(row, col);
 }
 
 bool PointToPlaneSolver::interpolate_at(double row_f, double col_f, Eigen::Vector3f& q) const {
@@ -139,18 +201,20 @@ void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, 
   for (const Association& a : associations_) {
     const Eigen::Vector3d p = sample_point(a.sample);
     const Eigen::Vector3d s = T.apply(p);
-    const double r = a.n_prev.dot(s - a.q_prev_m);  // point-to-plane residual, metres
+    const Eigen::Vector3d n_prev = a.n_prev.cast<double>(), q_prev_m = a.q_prev_m.cast<double>();
+    const double r = n_prev.dot(s - q_prev_m);  // point-to-plane residual, metres
     const double w = dense_weight(options_.kernel, r, scale_m);
     // d r / d xi for T <- Exp(xi) T: u = (s x n, n).
-    u.head<3>() = s.cross(a.n_prev);
-    u.tail<3>() = a.n_prev;
+    u.head<3>() = s.cross(n_prev);
+    u.tail<3>() = n_prev;
     int bin = 0;
     if (ct) {
-      const double tau = cur_sweep_->tau_s(sample_column_[a.sample]);
+      const std::size_t column = sample_column_[a.sample];
+      const double tau = cur_sweep_->tau_s(column);
       bin = std::clamp(static_cast<int>(tau / duration_s * kBins), 0, kBins - 1);
       // Exact sweep block: tau (q x R^T n, R^T n), q the rotated raw point.
-      const Eigen::Vector3d n_cur = T.R_prev_cur.transpose() * a.n_prev;
-      const Eigen::Vector3d q = p - cur_sweep_->linear_part(tau);
+      const Eigen::Vector3d n_cur = T.R_prev_cur.transpose() * n_prev;
+      const Eigen::Vector3d q = p - cur_sweep_->linear_part_of_column(column);
       ne.g.segment<3>(6).noalias() += (w * r * tau) * q.cross(n_cur);
       ne.g.segment<3>(9).noalias() += (w * r * tau) * n_cur;
     }
@@ -194,11 +258,13 @@ void PointToPlaneSolver::accumulate_features(const FeatureTerms& features, const
   if (!(options_.feature_weight > 0.0)) return;
   const bool ct = continuous_time() && features.time_cur_s.size() == features.pairs.size();
   Eigen::Matrix<double, 3, kDim> J = Eigen::Matrix<double, 3, kDim>::Zero();
+  const int dim = ct ? kDim : 6;
   for (const uint32_t i : features.indices) {
     const double w_pair = options_.use_feature_weights ? features.pairs.weight_of(i) : 1.0;
     if (!(w_pair > 0.0) || !std::isfinite(w_pair)) continue;
     const double tau = ct ? features.time_cur_s[i] : 0.0;
-    const Eigen::Vector3d p = ct ? cur_sweep_->redo_at(features.pairs.p_cur_m[i], tau) : features.pairs.p_cur_m[i];
+    // redo_at(p, tau) with the column it picks for tau looked up once per solve (feature_column_).
+    const Eigen::Vector3d p = ct ? cur_sweep_->redo(features.pairs.p_cur_m[i], feature_column_[i]) : features.pairs.p_cur_m[i];
     const Eigen::Vector3d s = T.apply(p);
     const Eigen::Vector3d e = s - features.pairs.p_prev_m[i];  // point-to-point residual
     if (!e.allFinite()) continue;
@@ -212,7 +278,12 @@ void PointToPlaneSolver::accumulate_features(const FeatureTerms& features, const
       J.middleCols<3>(6) = -tau * T.R_prev_cur * skew(p - cur_sweep_->linear_part(tau));
       J.middleCols<3>(9) = tau * T.R_prev_cur;
     }
-    ne.H.noalias() += w * J.transpose() * J;
+    // w J^T J into the upper triangle (all that solve_step reads); without continuous time the
+    // sweep columns of J are zero and add nothing.
+    for (int a = 0; a < dim; ++a) {
+      const double wa0 = w * J(0, a), wa1 = w * J(1, a), wa2 = w * J(2, a);
+      for (int b = a; b < dim; ++b) ne.H(a, b) += wa0 * J(0, b) + wa1 * J(1, b) + wa2 * J(2, b);
+    }
     ne.g.noalias() += w * J.transpose() * e;
     ne.weight_sum += 3.0 * w;
     ++ne.features;
@@ -245,25 +316,25 @@ PointToPlaneSolver::Step PointToPlaneSolver::solve_step(const NormalEquations& n
   }
   if (!(ne.weight_sum > 0.0) || !H.allFinite() || !g.allFinite()) return step;
   const int dim = ct ? kDim : 6;
-  const Eigen::MatrixXd Hs = S.head(dim).asDiagonal() * H.topLeftCorner(dim, dim) * S.head(dim).asDiagonal() / ne.weight_sum;
-  const Eigen::VectorXd gs = S.head(dim).asDiagonal() * g.head(dim) / ne.weight_sum;
+  const MatrixX12 Hs = S.head(dim).asDiagonal() * H.topLeftCorner(dim, dim) * S.head(dim).asDiagonal() / ne.weight_sum;
+  const VectorX12 gs = S.head(dim).asDiagonal() * g.head(dim) / ne.weight_sum;
   // Condition of the pose block alone (what `condition` reports).
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> pose_eig(Hs.topLeftCorner<6, 6>(), Eigen::EigenvaluesOnly);
   if (pose_eig.info() == Eigen::Success && pose_eig.eigenvalues()[5] > 0.0)
     step.condition = std::clamp(pose_eig.eigenvalues()[0] / pose_eig.eigenvalues()[5], 0.0, 1.0);
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hs);
+  const Eigen::SelfAdjointEigenSolver<MatrixX12> eig(Hs);
   if (eig.info() != Eigen::Success) return step;
-  const Eigen::VectorXd& lambda = eig.eigenvalues();  // ascending
+  const auto& lambda = eig.eigenvalues();  // ascending
   const double lambda_max = lambda[dim - 1];
   if (!(lambda_max > 0.0)) return step;
   // Gauss-Newton step restricted to the well-observed eigen-directions (solution remapping).
-  Eigen::VectorXd xs = Eigen::VectorXd::Zero(dim);
+  VectorX12 xs = VectorX12::Zero(dim);
   for (int k = 0; k < dim; ++k) {
     if (lambda[k] < options_.degenerate_eigenvalue_ratio * lambda_max) {
       ++step.degenerate;
       continue;
     }
-    const Eigen::VectorXd v = eig.eigenvectors().col(k);
+    const VectorX12 v = eig.eigenvectors().col(k);
     xs -= (v.dot(gs) / lambda[k]) * v;
   }
   step.xi.head(dim) = S.head(dim).asDiagonal() * xs;
@@ -296,6 +367,12 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
     result.failure = format_failure("%.0f usable pixels in the current scan, %.0f needed",
                                     static_cast<double>(samples_.size()), static_cast<double>(options_.min_associations));
     return result;
+  }
+  feature_column_.clear();
+  if (continuous_time() && features.time_cur_s.size() == features.pairs.size()) {
+    feature_column_.assign(features.pairs.size(), 0);
+    for (const uint32_t i : features.indices)
+      feature_column_[i] = static_cast<uint32_t>(cur_sweep_->nearest_column(features.time_cur_s[i]));
   }
   double sq_range = 0.0;
   for (const DenseSample& d : samples_) sq_range += d.p_m.squaredNorm();

@@ -41,13 +41,17 @@ class CurrentSweep {
 
   /// p (deskewed with the applied velocity) redone with applied + correction.
   Eigen::Vector3d redo(const Eigen::Vector3d& p, std::size_t column) const { return A_[column] * p + b_[column]; }
-  /// The same at any firing time (feature points).
+  /// The same at any firing time (feature points): redo(p, nearest_column(tau_s)).
   Eigen::Vector3d redo_at(const Eigen::Vector3d& p, double tau_s) const;
+  /// The staggered column fired nearest in time to tau_s (what redo_at uses).
+  std::size_t nearest_column(double tau_s) const;
   /// The translation of the point fired at tau: p' minus this is the rotated raw point, which the
   /// rotation Jacobian needs.
   Eigen::Vector3d linear_part(double tau_s) const {
     return (applied_.linear_m_per_s + dv_) * tau_s + applied_.linear_change_m_per_s2 * timing_.bend_s2(tau_s);
   }
+  /// linear_part(tau_s(column)), kept per column for the current correction.
+  const Eigen::Vector3d& linear_part_of_column(std::size_t column) const { return linear_part_[column]; }
 
  private:
   /// Exp(angular * tau_m + change * b(tau_m)) for every staggered column m.
@@ -58,8 +62,11 @@ class CurrentSweep {
   SweepMotion applied_;  ///< what the host deskewed with
   Eigen::Vector3d dw_ = Eigen::Vector3d::Zero(), dv_ = Eigen::Vector3d::Zero();
   std::vector<Eigen::Matrix3d> R_applied_;  ///< the applied rotation of every staggered column
+  bool corrected_ = false;  ///< A_, b_ hold the transforms of dw_, dv_
+  std::vector<Eigen::Vector3d> bend_m_, applied_shift_m_;  ///< per column: change * b(tau), v tau + that
   std::vector<Eigen::Matrix3d> A_;
   std::vector<Eigen::Vector3d> b_;
+  std::vector<Eigen::Vector3d> linear_part_;
 };
 
 }  // namespace lvo::p2plane

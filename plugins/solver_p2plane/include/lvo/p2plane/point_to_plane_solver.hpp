@@ -14,7 +14,9 @@
 // residuals); directions whose information is negligible are not updated (solution remapping,
 // Zhang, Kaess & Singh, ICRA 2016), so a degenerate geometry keeps the seed there instead of
 // following noise.
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -125,15 +127,19 @@ class PointToPlaneSolver {
     bool finite = false;
   };
   /// A dense residual's data: the sample, its associated previous point and normal.
+  /// Both are float data of the previous scan (exactly representable: half the memory of doubles).
   struct Association {
     uint32_t sample = 0;
-    Eigen::Vector3d q_prev_m, n_prev;
+    Eigen::Vector3f q_prev_m, n_prev;
   };
 
   /// The sample's point in the current frame, redone for the current sweep correction.
   Eigen::Vector3d sample_point(std::size_t k) const;
   /// Associates every `stride`-th sample under T into associations_.
   void associate(const geometry::RigidMotion& T, int stride);
+  /// Announces the previous scan's memory that the association of a sample projected to
+  /// (row, col) / (row_f, col_f) reads (software prefetch; no effect on the result).
+  void prefetch_window(int row, int col, double row_f, double col_f) const;
   /// Bilinear xyz of the previous scan at continuous pixel (row_f, col_f), if the four pixels
   /// around it are valid and on one surface (no depth jump); q is left alone otherwise.
   bool interpolate_at(double row_f, double col_f, Eigen::Vector3f& q) const;
@@ -150,7 +156,20 @@ class PointToPlaneSolver {
   CurrentSweep* cur_sweep_ = nullptr;      ///< set for the duration of solve()
   std::vector<DenseSample> samples_;
   std::vector<uint32_t> sample_column_;    ///< staggered column of each sample (continuous time)
+  std::vector<uint32_t> feature_column_;   ///< column CurrentSweep::redo_at picks for each feature's time
   std::vector<Association> associations_;
+  /// A sample of the association block in flight (see associate()).
+  struct Pending {
+    Eigen::Vector3f s;
+    uint32_t sample = 0;
+    int row = 0, col = 0;
+    double row_f = 0, col_f = 0;
+    bool found = false;
+    int best_row = 0, best_col = 0;
+    std::size_t best = 0;
+  };
+  static constexpr std::size_t kAssociationBlock = 32;
+  std::array<Pending, kAssociationBlock> pending_;
   double lever_arm_m_ = 1.0;  ///< RMS range of the samples: converts rotation to metres
 };
 

@@ -33,8 +33,14 @@ class SweepTiming {
 
   /// Staggered column of destaggered pixel (row, col).
   std::size_t column(int row, int col) const {
-    int m = (col - shift_[static_cast<std::size_t>(row)]) % width_;
+    int m = col - shift_[static_cast<std::size_t>(row)];
+    // Within a turn either way (any in-range pixel and shift): one wrap instead of a division.
     if (m < 0) m += width_;
+    else if (m >= width_) m -= width_;
+    if (m < 0 || m >= width_) {  // far outside: the general remainder
+      m %= width_;
+      if (m < 0) m += width_;
+    }
     return static_cast<std::size_t>(m);
   }
   /// Firing time of staggered column m, s after column 0 (the scan time the host deskews to).
