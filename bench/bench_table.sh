@@ -19,6 +19,10 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 configs=(configs/{orb,klt,brisk}_{intensity,ambient,range}.yaml configs/combined.yaml configs/klt_ambient_p2plane.yaml
          configs/default.yaml)
+# default.yaml with runner.fixed_lag_smoothing (each step solved again one scan later)
+smoothing=$work/default+smoothing.yaml
+sed 's/^runner:/runner:\n  fixed_lag_smoothing: true/' configs/default.yaml > "$smoothing"
+grep -q 'fixed_lag_smoothing: true' "$smoothing" && configs+=("$smoothing")
 
 inputs=()  # "label|bench arguments"
 if "$lvo" help 2>/dev/null | grep -q '^  sim '; then

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <cmath>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -106,6 +108,14 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
     consume_cpu_s += c.consume_s;
     r.opencv_threads = c.opencv_threads;
   };
+  // Rotation [deg] and translation [m] error of the step that ends at scan `index`, if known.
+  const auto step_error = [&](uint64_t index, const Eigen::Matrix4d& T) -> std::optional<std::pair<double, double>> {
+    if (exact_R) return std::make_pair(angle_deg(exact_R->transpose() * T.topLeftCorner<3, 3>()), T.topRightCorner<3, 1>().norm());
+    if (index < 1 || index >= gt.size()) return std::nullopt;
+    const Eigen::Matrix4d E = (gt[index - 1].inverse() * gt[index]).inverse() * T;
+    return std::make_pair(angle_deg(E.topLeftCorner<3, 3>()), E.topRightCorner<3, 1>().norm());
+  };
+  std::optional<uint64_t> last_error_index;  // the scan the last recorded error is of
   const std::function<void(ProjectedScan&&)> consume = [&](ProjectedScan&& projected) {
     const ScanRecord rec = odometry.finish(std::move(projected));
     ++r.scans;
@@ -113,14 +123,17 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
     if (!rec.step.has_step) return;
     ++r.steps;
     samples.add(rec.step.times);
-    if (exact_R) {
-      rot_err_deg.push_back(angle_deg(exact_R->transpose() * rec.step.T_prev_cur.topLeftCorner<3, 3>()));
-      trans_err_m.push_back(rec.step.T_prev_cur.topRightCorner<3, 1>().norm());
-    } else if (rec.scan_index >= 1 && rec.scan_index < gt.size()) {
-      const Eigen::Matrix4d step_gt = gt[rec.scan_index - 1].inverse() * gt[rec.scan_index];
-      const Eigen::Matrix4d E = step_gt.inverse() * rec.step.T_prev_cur;
-      rot_err_deg.push_back(angle_deg(E.topLeftCorner<3, 3>()));
-      trans_err_m.push_back(E.topRightCorner<3, 1>().norm());
+    // runner.fixed_lag_smoothing: the previous step as finally written replaces its first estimate.
+    if (rec.step.T_prev_cur_previous_smoothed && last_error_index && *last_error_index + 1 == rec.scan_index)
+      if (const auto e = step_error(*last_error_index, *rec.step.T_prev_cur_previous_smoothed)) {
+        rot_err_deg.back() = e->first;
+        trans_err_m.back() = e->second;
+      }
+    last_error_index.reset();
+    if (const auto e = step_error(rec.scan_index, rec.step.T_prev_cur)) {
+      rot_err_deg.push_back(e->first);
+      trans_err_m.push_back(e->second);
+      last_error_index = rec.scan_index;
     }
   };
   for (int pass = 0; pass < o.repeat; ++pass) {
