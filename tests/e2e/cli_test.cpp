@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -119,6 +121,10 @@ TEST(Cli, TwoThreadsWriteTheSameTrajectoryAsOne) {
     std::ofstream(keyframed) << lvo::test::read_text(config(name)) << "\n  keyframes: true\n";
     configs.push_back(keyframed.string());
   }
+  // ... and with fixed-lag smoothing (poses written one scan late, the previous one revised).
+  const fs::path smoothed = dir.path() / "smoothing_default.yaml";
+  std::ofstream(smoothed) << lvo::test::read_text(config("default.yaml")) << "\n  fixed_lag_smoothing: true\n";
+  configs.push_back(smoothed.string());
   std::vector<std::string> one_thread;  // trajectories, in the order of configs
   for (const std::string& cfg : configs) {
     std::string tum[2];
@@ -136,5 +142,16 @@ TEST(Cli, TwoThreadsWriteTheSameTrajectoryAsOne) {
   }
   EXPECT_NE(one_thread[3], one_thread[0]) << "keyframes must change the third pose (matched to scan 0, not 1)";
   EXPECT_NE(one_thread[4], one_thread[1]) << "keyframes must change the third pose (matched to scan 0, not 1)";
+  // Smoothing solves step 0 -> 1 again once scan 2 is in: the second pose is the revised one; all
+  // three are written although each waits for the next scan.
+  const auto pose_line = [](const std::string& tum, int k) {
+    std::istringstream in(tum);
+    std::string line;
+    for (int i = 0; std::getline(in, line);)
+      if (!line.empty() && line[0] != '#' && i++ == k) return line;
+    return std::string();
+  };
+  EXPECT_EQ(pose_line(one_thread[5], 0), pose_line(one_thread[1], 0));
+  EXPECT_NE(pose_line(one_thread[5], 1), pose_line(one_thread[1], 1)) << "smoothing must revise the second pose";
   EXPECT_EQ(run_lvo({"run", "-c", config("orb_ambient.yaml"), "-i", "x.pcap", "-o", "o", "--threads", "3"}).exit_code, 2);
 }
