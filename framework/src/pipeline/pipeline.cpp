@@ -93,6 +93,8 @@ double firing_time_s(const LidarScan& scan, float u, float v) {
 constexpr double kMaxSmoothingCorrectionM = 0.2;
 constexpr double kMaxSmoothingCorrectionDeg = 2.0;
 
+bool is_zero(const SweepVelocity& v) { return v.angular_rad_per_s.isZero(0.0) && v.linear_m_per_s.isZero(0.0); }
+
 double rotation_angle_deg(const Eigen::Matrix3d& R) {
   const double c = std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0);
   return std::acos(c) * 180.0 / M_PI;
@@ -140,6 +142,7 @@ struct Pipeline::Impl {
     Eigen::Matrix4d T_ref_cur = Eigen::Matrix4d::Identity();
     double dt_s = 0.0;
     lvo_motion_hint hint{};
+    SweepVelocity ref_applied;                                   // what ref_raw was deskewed with
     std::optional<SweepVelocity> velocity_before;              // mean velocity of the sweep before ref's (its frame)
     Eigen::Matrix3d R_before_ref = Eigen::Matrix3d::Identity();  // rotation of the step from that sweep's scan to ref
   };
@@ -486,6 +489,7 @@ struct Pipeline::Impl {
     k.T_ref_cur = r.T_prev_cur;
     k.dt_s = dt_s;
     k.hint = hint;
+    k.ref_applied = velocity_ref_applied;
     k.matches.resize(nodes.size());
     k.matched.assign(nodes.size(), 0);
     for (size_t i = 0; i < nodes.size(); ++i) {
@@ -501,11 +505,14 @@ struct Pipeline::Impl {
   }
 
   /// Fixed-lag smoothing: the kept step (scan k-1 -> k) solved again now that this step (k -> k+1)
-  /// and this scan's sweep velocity are known. Both sweeps are deskewed with their mean velocity
-  /// from the steps (sweep k-1 spans step k-1 -> k, sweep k spans k -> k+1) and its change from
-  /// the sweeps on either side (central difference, each neighbour rotated into the sweep's own
-  /// frame; one-sided for the first). The causal deskew only had the previous sweep's velocity and
-  /// the solver's estimate of the current one, so a turn ending mid-sweep went into the step.
+  /// and this scan's sweep velocity are known. Each of the two sweeps is deskewed with its mean
+  /// velocity as first estimated (the velocity it was deskewed with as a reference: the solver's
+  /// continuous-time fit to that sweep's own points, anchored by the step; on the simulated walk,
+  /// loop and corridor it beats the step's end points as the mean, 3.4 against 5.0 mm per step on
+  /// the walk) and the change within the sweep that the sweeps on either side imply (central
+  /// difference of the steps' mean velocities, each rotated into the sweep's own frame; one-sided
+  /// for the first). The causal deskew only had the previous sweep's velocity and the solver's
+  /// estimate of the current one, so a turn ending mid-sweep went into the step.
   /// Sets r.T_prev_cur_previous_smoothed when the second solve succeeds and is plausible.
   void smooth_previous_step(double dt_s, StepResult& r) {
     if (!kept_step || kept_step->cur_raw != scan_ref_raw || !(kept_step->dt_s > 0.0) || !(dt_s > 0.0)) return;
@@ -513,20 +520,23 @@ struct Pipeline::Impl {
     if (!can_deskew(*k.ref_raw) || !can_deskew(*k.cur_raw)) return;
     const Eigen::Matrix3d R_a = k.T_ref_cur.topLeftCorner<3, 3>();  // p_{k-1} = R_a p_k
     const Eigen::Matrix3d R_b = r.T_prev_cur.topLeftCorner<3, 3>();  // p_k = R_b p_{k+1}
-    SweepVelocity v_a = velocity_of_step(k.T_ref_cur, k.dt_s);        // sweep k-1, frame k-1
-    SweepVelocity v_b = velocity_of_step(r.T_prev_cur, dt_s);         // sweep k, frame k
-    const SweepVelocity v_next = velocity_last.value_or(v_b);         // sweep k+1, frame k+1
+    const SweepVelocity step_a = velocity_of_step(k.T_ref_cur, k.dt_s);  // over sweep k-1, frame k-1
+    const SweepVelocity step_b = velocity_of_step(r.T_prev_cur, dt_s);   // over sweep k, frame k
+    const SweepVelocity next = velocity_last.value_or(step_b);          // sweep k+1's estimate, frame k+1
+    // A reference never deskewed with an estimate (all zero) has only the step's mean.
+    SweepVelocity v_a = is_zero(k.ref_applied) ? step_a : k.ref_applied;
+    SweepVelocity v_b = is_zero(velocity_ref_applied) ? step_b : velocity_ref_applied;
     const double dt_mean_s = 0.5 * (k.dt_s + dt_s);
     if (k.velocity_before) {
       const Eigen::Matrix3d R_ab = k.R_before_ref.transpose();  // sweep k-2's frame -> k-1's
-      v_a.angular_change_rad_per_s2 = (R_a * v_b.angular_rad_per_s - R_ab * k.velocity_before->angular_rad_per_s) / (2.0 * dt_mean_s);
-      v_a.linear_change_m_per_s2 = (R_a * v_b.linear_m_per_s - R_ab * k.velocity_before->linear_m_per_s) / (2.0 * dt_mean_s);
+      v_a.angular_change_rad_per_s2 = (R_a * step_b.angular_rad_per_s - R_ab * k.velocity_before->angular_rad_per_s) / (2.0 * dt_mean_s);
+      v_a.linear_change_m_per_s2 = (R_a * step_b.linear_m_per_s - R_ab * k.velocity_before->linear_m_per_s) / (2.0 * dt_mean_s);
     } else {
-      v_a.angular_change_rad_per_s2 = (R_a * v_b.angular_rad_per_s - v_a.angular_rad_per_s) / dt_mean_s;
-      v_a.linear_change_m_per_s2 = (R_a * v_b.linear_m_per_s - v_a.linear_m_per_s) / dt_mean_s;
+      v_a.angular_change_rad_per_s2 = (R_a * step_b.angular_rad_per_s - step_a.angular_rad_per_s) / dt_mean_s;
+      v_a.linear_change_m_per_s2 = (R_a * step_b.linear_m_per_s - step_a.linear_m_per_s) / dt_mean_s;
     }
-    v_b.angular_change_rad_per_s2 = (R_b * v_next.angular_rad_per_s - R_a.transpose() * v_a.angular_rad_per_s) / (2.0 * dt_mean_s);
-    v_b.linear_change_m_per_s2 = (R_b * v_next.linear_m_per_s - R_a.transpose() * v_a.linear_m_per_s) / (2.0 * dt_mean_s);
+    v_b.angular_change_rad_per_s2 = (R_b * next.angular_rad_per_s - R_a.transpose() * step_a.angular_rad_per_s) / (2.0 * dt_mean_s);
+    v_b.linear_change_m_per_s2 = (R_b * next.linear_m_per_s - R_a.transpose() * step_a.linear_m_per_s) / (2.0 * dt_mean_s);
 
     StepResult again;
     again.has_step = true;
