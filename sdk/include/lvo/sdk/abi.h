@@ -194,9 +194,10 @@ typedef struct lvo_solve_input {
   double deskew_velocity_prev[6];
   /* ABI 1.2 */
   /** How those velocities change within the sweep (angular rad/s^2, linear m/s^2; zero = constant
-   *  velocity, runner.deskew_two_pass sets them): the point fired tau s after its scan's timestamp
-   *  was moved by Exp(angular * tau + angular_change * b) p + linear * tau + linear_change * b with
-   *  b = tau (tau - D) / 2, D = the last column's time after the first. */
+   *  velocity; runner.deskew_two_pass and runner.fixed_lag_smoothing set them): the point fired
+   *  tau s after its scan's timestamp was moved by Exp(angular * tau + angular_change * b) p +
+   *  linear * tau + linear_change * b with b = tau (tau - D) / 2, D = the last column's time after
+   *  the first. */
   double deskew_change_cur[6];
   double deskew_change_prev[6];
 } lvo_solve_input;
