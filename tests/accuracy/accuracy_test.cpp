@@ -41,7 +41,8 @@ constexpr double kFactor = 1.5, kFloorT_m = 0.003, kFloorR_deg = 0.03;
 // Measured 2026-12-13 (17:05 UTC, commit 84dc076; combined, default, geometry_only and
 // klt_ambient_p2plane again at 19:50 UTC after the first-step deskew and default.yaml's faster
 // KLT/p2plane settings, commit dc5f1ae; default and klt_ambient_p2plane at 20:20 UTC with
-// normal_min_baseline_m 0.1) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
+// normal_min_baseline_m 0.1; default, klt_ambient_p2plane and geometry_only at 22:20 UTC with
+// p2plane's normals free of their centre point) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
 // --gtest_filter='Configs/Shipped.*'` (prints these rows), Release build.
 struct Measured {
   const char* config;
@@ -52,10 +53,10 @@ constexpr Measured kMeasured[] = {
     {"brisk_intensity", 0.0204, 0.745},
     {"brisk_range", 0.0402, 0.717},
     {"combined", 0.0080, 0.102},
-    {"default", 0.0044, 0.081},
-    {"geometry_only", 0.0058, 0.062},
+    {"default", 0.0050, 0.081},
+    {"geometry_only", 0.0054, 0.062},
     {"klt_ambient", 0.0232, 0.642},
-    {"klt_ambient_p2plane", 0.0044, 0.081},
+    {"klt_ambient_p2plane", 0.0050, 0.081},
     {"klt_intensity", 0.0244, 0.627},
     {"klt_range", 0.0497, 0.502},
     {"orb_ambient", 0.0245, 0.586},
@@ -156,13 +157,14 @@ INSTANTIATE_TEST_SUITE_P(Configs, Shipped, ::testing::ValuesIn(shipped_configs()
 // pin the axis; docs/ACCURACY.md), so every config listed is held to its measured along-corridor
 // error. The sliding is asserted on the hallway below.
 // Measured 2026-12-13 19:50 UTC (commit dc5f1ae; default and klt_ambient_p2plane 20:20 UTC with
-// normal_min_baseline_m 0.1), --gtest_filter='Configs/Corridor.*'.
+// normal_min_baseline_m 0.1; those and geometry_only at 22:20 UTC with p2plane's normals free of
+// their centre point), --gtest_filter='Configs/Corridor.*'.
 constexpr double kFloorAlong_m = 0.02;
 constexpr Measured kCorridorMeasured[] = {
-    {"geometry_only", -0.0688, 0},
-    {"klt_ambient_p2plane", 0.0128, 0},
+    {"geometry_only", -0.0664, 0},
+    {"klt_ambient_p2plane", 0.0107, 0},
     {"combined", -0.3113, 0},
-    {"default", 0.0128, 0},
+    {"default", 0.0107, 0},
 };
 
 class Corridor : public ::testing::TestWithParam<fs::path> {};
@@ -202,16 +204,16 @@ INSTANTIATE_TEST_SUITE_P(Configs, Corridor, ::testing::ValuesIn(corridor_configs
 // feature_weight 0, seeded by constant velocity) must lose more than kSlideFraction of the path
 // along the axis, while the image-feature pipelines keep their measured along-axis error (bound
 // as for the ring: 1.5 x |measured| + 0.02 m). Measured 2026-12-13 19:50 UTC (commit dc5f1ae; default and
-// klt_ambient_p2plane 20:20 UTC)
+// klt_ambient_p2plane 20:20 UTC; those and geometry_only 22:20 UTC, normals free of their centre)
 // with LVO_ACCURACY_PRINT=1 --gtest_filter='Configs/Hallway.*', Release build; GT path 4.40 m.
-// geometry_only's row is for the record: it is held to the fraction (measured -93.6 %: it keeps
+// geometry_only's row is for the record: it is held to the fraction (measured -92.1 %: it keeps
 // the near-zero speed of the first steps from standing), not to the row.
 constexpr double kSlideFraction = 0.5;
 constexpr Measured kHallwayMeasured[] = {
-    {"geometry_only", -4.1201, 0},        // -93.6 % of the path
-    {"klt_ambient_p2plane", 0.0090, 0},   // +0.2 %, bound 0.034 m (0.8 %)
+    {"geometry_only", -4.0534, 0},        // -92.1 % of the path
+    {"klt_ambient_p2plane", -0.0134, 0},  // -0.3 %, bound 0.040 m (0.9 %)
     {"combined", -0.0250, 0},             // -0.6 %, bound 0.058 m (1.3 %)
-    {"default", 0.0090, 0},               // +0.2 %, bound 0.034 m (0.8 %)
+    {"default", -0.0134, 0},              // -0.3 %, bound 0.040 m (0.9 %)
 };
 
 class Hallway : public ::testing::TestWithParam<fs::path> {};
@@ -302,7 +304,7 @@ TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
 // runner.fixed_lag_smoothing (each step solved again once the next is known, both sweeps deskewed
 // from the motion on either side) cuts the per-step rotation error of the default graph, and the
 // trajectory still has one pose per scan (run_config checks) although each is written a scan late.
-// Measured on the 40-scan walk (2026-12-13): 0.081 -> 0.042 deg, 4.4 -> 2.4 mm; asserted: at least 25 % lower rotation
+// Measured on the 40-scan walk (2026-12-13, 22:20 UTC): 0.081 -> 0.040 deg, 5.0 -> 3.0 mm; asserted: at least 25 % lower rotation
 // error, translation not more than 20 % higher.
 TEST(FixedLagSmoothing, LowersTheDefaultPerStepRotationError) {
   const fs::path seq = sequence("urban", "walk", kWalkScans);

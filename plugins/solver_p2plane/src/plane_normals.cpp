@@ -130,12 +130,33 @@ bool PlaneNormals::compute(int row, int col, Eigen::Vector3f& normal) const {
   };
   Eigen::Vector3f left, right, up, down;
   const bool has_left = neighbour(row, col - s_col, left), has_right = neighbour(row, col + s_col, right);
-  const bool has_up = neighbour(row - s_row, col, up), has_down = neighbour(row + s_row, col, down);
+  bool has_up = neighbour(row - s_row, col, up), has_down = neighbour(row + s_row, col, down);
   if (!(has_left || has_right) || !(has_up || has_down)) return false;
-  // Central differences where possible: they do not contain p's own range noise, so the normal
-  // and the residual n . (T p_cur - p) it is used in have independent errors.
-  const Eigen::Vector3f along_row = has_left && has_right ? right - left : (has_right ? right - p : p - left);
-  const Eigen::Vector3f along_col = has_up && has_down ? down - up : (has_down ? down - p : p - up);
+  // Differences that never contain p itself: then the normal's error is independent of p's own
+  // range noise, which is in the residual n . (T p_cur - p) it is used in. (A one-sided p - up
+  // correlates them, and at the top and bottom rows, where only one side exists, that
+  // correlation times the firing time around the sweep biased the continuous-time roll rate:
+  // +0.006 deg of roll per step on an open street.) Rows: central, else the two next ones on
+  // the side that exists. Columns wrap, so both sides always exist unless one is invalid.
+  Eigen::Vector3f along_col;
+  if (has_up && has_down) {
+    along_col = down - up;
+  } else {
+    Eigen::Vector3f further;
+    const int side = has_down ? 1 : -1;
+    if (!neighbour(row + 2 * side * s_row, col, further)) return false;
+    along_col = side > 0 ? Eigen::Vector3f(further - down) : Eigen::Vector3f(up - further);
+    (side > 0 ? has_up : has_down) = false;
+  }
+  Eigen::Vector3f along_row;
+  if (has_left && has_right) {
+    along_row = right - left;
+  } else {
+    Eigen::Vector3f further;
+    const int side = has_right ? 1 : -1;
+    if (!neighbour(row, col + 2 * side * s_col, further)) return false;
+    along_row = side > 0 ? Eigen::Vector3f(further - right) : Eigen::Vector3f(left - further);
+  }
   Eigen::Vector3f n = along_row.cross(along_col);
   const float norm = n.norm();
   if (!(norm > 1e-12f)) return false;
