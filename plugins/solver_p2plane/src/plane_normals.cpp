@@ -133,11 +133,12 @@ bool PlaneNormals::compute(int row, int col, Eigen::Vector3f& normal) const {
   bool has_up = neighbour(row - s_row, col, up), has_down = neighbour(row + s_row, col, down);
   if (!(has_left || has_right) || !(has_up || has_down)) return false;
   // Differences that never contain p itself: then the normal's error is independent of p's own
-  // range noise, which is in the residual n . (T p_cur - p) it is used in. (A one-sided p - up
-  // correlates them, and at the top and bottom rows, where only one side exists, that
-  // correlation times the firing time around the sweep biased the continuous-time roll rate:
-  // +0.006 deg of roll per step on an open street.) Rows: central, else the two next ones on
-  // the side that exists. Columns wrap, so both sides always exist unless one is invalid.
+  // range noise, which is in the residual n . (T p_cur - p) it is used in (a one-sided p - up
+  // correlates them). Rows: central, else the two next ones on the side that exists (the top and
+  // bottom rows); columns wrap, so both sides exist unless one is invalid. Measured (default.yaml,
+  // simulated urban walk / loop / corridor loop): drift 0.56 -> 0.46 %, 0.92 -> 0.58 %, 0.58 ->
+  // 0.46 %, the per-step roll bias +0.0058 -> +0.0035 and +0.0048 -> +0.0020 deg; per-step
+  // translation 2-6 % worse (docs/ACCURACY.md problem 8).
   Eigen::Vector3f along_col;
   if (has_up && has_down) {
     along_col = down - up;
