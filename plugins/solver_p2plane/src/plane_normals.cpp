@@ -130,7 +130,7 @@ bool PlaneNormals::compute(int row, int col, Eigen::Vector3f& normal) const {
   };
   Eigen::Vector3f left, right, up, down;
   const bool has_left = neighbour(row, col - s_col, left), has_right = neighbour(row, col + s_col, right);
-  bool has_up = neighbour(row - s_row, col, up), has_down = neighbour(row + s_row, col, down);
+  const bool has_up = neighbour(row - s_row, col, up), has_down = neighbour(row + s_row, col, down);
   if (!(has_left || has_right) || !(has_up || has_down)) return false;
   // Differences that never contain p itself: then the normal's error is independent of p's own
   // range noise, which is in the residual n . (T p_cur - p) it is used in (a one-sided p - up
@@ -147,7 +147,6 @@ bool PlaneNormals::compute(int row, int col, Eigen::Vector3f& normal) const {
     const int side = has_down ? 1 : -1;
     if (!neighbour(row + 2 * side * s_row, col, further)) return false;
     along_col = side > 0 ? Eigen::Vector3f(further - down) : Eigen::Vector3f(up - further);
-    (side > 0 ? has_up : has_down) = false;
   }
   Eigen::Vector3f along_row;
   if (has_left && has_right) {
