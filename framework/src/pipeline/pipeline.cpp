@@ -95,6 +95,14 @@ constexpr double kMaxSmoothingCorrectionDeg = 2.0;
 
 bool is_zero(const SweepVelocity& v) { return v.angular_rad_per_s.isZero(0.0) && v.linear_m_per_s.isZero(0.0); }
 
+/// v's change within its sweep from the mean velocities of the sweeps after and before it, span_s
+/// apart; R_after / R_before rotate those into v's frame.
+void set_velocity_change(SweepVelocity& v, const Eigen::Matrix3d& R_after, const SweepVelocity& after,
+                         const Eigen::Matrix3d& R_before, const SweepVelocity& before, double span_s) {
+  v.angular_change_rad_per_s2 = (R_after * after.angular_rad_per_s - R_before * before.angular_rad_per_s) / span_s;
+  v.linear_change_m_per_s2 = (R_after * after.linear_m_per_s - R_before * before.linear_m_per_s) / span_s;
+}
+
 double rotation_angle_deg(const Eigen::Matrix3d& R) {
   const double c = std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0);
   return std::acos(c) * 180.0 / M_PI;
@@ -444,15 +452,10 @@ struct Pipeline::Impl {
     if (rc.deskew_two_pass) {
       // Velocities compared in one frame: the reference's for its sweep, this scan's for its own.
       const Eigen::Matrix3d R_ref_cur = r.T_prev_cur.topLeftCorner<3, 3>();
-      if (velocity_before_ref) {
-        const Eigen::Matrix3d R_ref_before = R_before_ref.transpose();
-        v_ref.angular_change_rad_per_s2 =
-            (R_ref_cur * v_cur.angular_rad_per_s - R_ref_before * velocity_before_ref->angular_rad_per_s) / (2.0 * dt_s);
-        v_ref.linear_change_m_per_s2 =
-            (R_ref_cur * v_cur.linear_m_per_s - R_ref_before * velocity_before_ref->linear_m_per_s) / (2.0 * dt_s);
-      }
-      v_cur.angular_change_rad_per_s2 = (v_cur.angular_rad_per_s - R_ref_cur.transpose() * v_ref.angular_rad_per_s) / dt_s;
-      v_cur.linear_change_m_per_s2 = (v_cur.linear_m_per_s - R_ref_cur.transpose() * v_ref.linear_m_per_s) / dt_s;
+      if (velocity_before_ref)
+        set_velocity_change(v_ref, R_ref_cur, v_cur, R_before_ref.transpose(), *velocity_before_ref, 2.0 * dt_s);
+      const SweepVelocity own = v_cur;
+      set_velocity_change(v_cur, Eigen::Matrix3d::Identity(), own, R_ref_cur.transpose(), v_ref, dt_s);
     }
     StepResult redo = r;
     const std::shared_ptr<const LidarScan> ref = deskewed(scan_ref_raw, v_ref, redo);
@@ -480,7 +483,8 @@ struct Pipeline::Impl {
     return cur_redo;
   }
 
-  /// The frontends' matches of this step, with what smoothing needs to solve it again later.
+  /// The frontends' matches of this step, with what smoothing needs to solve it again later
+  /// (velocity_before is set by the caller, once this step's smoothing of the last one is done).
   KeptStep keep_step(const std::shared_ptr<const LidarScan>& cur_raw, const StepResult& r, double dt_s,
                      const lvo_motion_hint& hint) const {
     KeptStep k;
@@ -496,10 +500,6 @@ struct Pipeline::Impl {
       if (!nodes[i].frontend) continue;
       k.matches[i] = nodes[i].matches;
       k.matched[i] = nodes[i].produced ? 1 : 0;
-    }
-    if (kept_step && kept_step->cur_raw == scan_ref_raw) {  // the sweep before this reference's is the kept step's
-      k.velocity_before = velocity_of_step(kept_step->T_ref_cur, kept_step->dt_s);
-      k.R_before_ref = kept_step->T_ref_cur.topLeftCorner<3, 3>();
     }
     return k;
   }
@@ -527,16 +527,11 @@ struct Pipeline::Impl {
     SweepVelocity v_a = is_zero(k.ref_applied) ? step_a : k.ref_applied;
     SweepVelocity v_b = is_zero(velocity_ref_applied) ? step_b : velocity_ref_applied;
     const double dt_mean_s = 0.5 * (k.dt_s + dt_s);
-    if (k.velocity_before) {
-      const Eigen::Matrix3d R_ab = k.R_before_ref.transpose();  // sweep k-2's frame -> k-1's
-      v_a.angular_change_rad_per_s2 = (R_a * step_b.angular_rad_per_s - R_ab * k.velocity_before->angular_rad_per_s) / (2.0 * dt_mean_s);
-      v_a.linear_change_m_per_s2 = (R_a * step_b.linear_m_per_s - R_ab * k.velocity_before->linear_m_per_s) / (2.0 * dt_mean_s);
-    } else {
-      v_a.angular_change_rad_per_s2 = (R_a * step_b.angular_rad_per_s - step_a.angular_rad_per_s) / dt_mean_s;
-      v_a.linear_change_m_per_s2 = (R_a * step_b.linear_m_per_s - step_a.linear_m_per_s) / dt_mean_s;
-    }
-    v_b.angular_change_rad_per_s2 = (R_b * next.angular_rad_per_s - R_a.transpose() * step_a.angular_rad_per_s) / (2.0 * dt_mean_s);
-    v_b.linear_change_m_per_s2 = (R_b * next.linear_m_per_s - R_a.transpose() * step_a.linear_m_per_s) / (2.0 * dt_mean_s);
+    if (k.velocity_before)  // R_before_ref^T: sweep k-2's frame -> k-1's
+      set_velocity_change(v_a, R_a, step_b, k.R_before_ref.transpose(), *k.velocity_before, 2.0 * dt_mean_s);
+    else
+      set_velocity_change(v_a, R_a, step_b, Eigen::Matrix3d::Identity(), step_a, dt_mean_s);
+    set_velocity_change(v_b, R_b, next, R_a.transpose(), step_a, 2.0 * dt_mean_s);
 
     StepResult again;
     again.has_step = true;
@@ -666,9 +661,12 @@ struct Pipeline::Impl {
       std::optional<KeptStep> kept;
       if (r.ok && consecutive && dt_s > 0.0 && scan_ref_raw) kept = keep_step(in.scan, r, dt_s, hint);
       if (kept) smooth_previous_step(dt_s, r);
-      if (kept && kept->velocity_before && r.T_prev_cur_previous_smoothed) {  // ... better from the smoothed step
-        kept->velocity_before = velocity_of_step(*r.T_prev_cur_previous_smoothed, kept_step->dt_s);
-        kept->R_before_ref = r.T_prev_cur_previous_smoothed->topLeftCorner<3, 3>();
+      if (kept && kept_step && kept_step->cur_raw == scan_ref_raw) {
+        // The sweep before the new kept step's reference is the old kept step's: its mean
+        // velocity from that step, as smoothed if it was.
+        const Eigen::Matrix4d T = r.T_prev_cur_previous_smoothed.value_or(kept_step->T_ref_cur);
+        kept->velocity_before = velocity_of_step(T, kept_step->dt_s);
+        kept->R_before_ref = T.topLeftCorner<3, 3>();
       }
       kept_step = std::move(kept);
     }
