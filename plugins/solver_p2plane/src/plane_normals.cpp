@@ -128,7 +128,7 @@ bool PlaneNormals::compute(int row, int col, Eigen::Vector3f& normal) const {
     q = cloud_.point(j);
     return true;
   };
-  Eigen::Vector3f left, right, up, down;
+  Eigen::Vector3f left = Eigen::Vector3f::Zero(), right = left, up = left, down = left;
   const bool has_left = neighbour(row, col - s_col, left), has_right = neighbour(row, col + s_col, right);
   const bool has_up = neighbour(row - s_row, col, up), has_down = neighbour(row + s_row, col, down);
   if (!(has_left || has_right) || !(has_up || has_down)) return false;
@@ -139,24 +139,27 @@ bool PlaneNormals::compute(int row, int col, Eigen::Vector3f& normal) const {
   // simulated urban walk / loop / corridor loop): drift 0.56 -> 0.46 %, 0.92 -> 0.58 %, 0.58 ->
   // 0.46 %, the per-step roll bias +0.0058 -> +0.0035 and +0.0048 -> +0.0020 deg; per-step
   // translation 2-6 % worse (docs/ACCURACY.md problem 8).
-  Eigen::Vector3f along_col;
-  if (has_up && has_down) {
-    along_col = down - up;
-  } else {
+  // The surface direction along one image axis (dr, dc per step) without p: before -> after,
+  // else from the side that exists, its neighbour one step further out.
+  auto along = [&](bool has_before, const Eigen::Vector3f& before, bool has_after, const Eigen::Vector3f& after,
+                   int dr, int dc, Eigen::Vector3f& direction) {
+    if (has_before && has_after) {
+      direction = after - before;
+      return true;
+    }
     Eigen::Vector3f further;
-    const int side = has_down ? 1 : -1;
-    if (!neighbour(row + 2 * side * s_row, col, further)) return false;
-    along_col = side > 0 ? Eigen::Vector3f(further - down) : Eigen::Vector3f(up - further);
-  }
-  Eigen::Vector3f along_row;
-  if (has_left && has_right) {
-    along_row = right - left;
-  } else {
-    Eigen::Vector3f further;
-    const int side = has_right ? 1 : -1;
-    if (!neighbour(row, col + 2 * side * s_col, further)) return false;
-    along_row = side > 0 ? Eigen::Vector3f(further - right) : Eigen::Vector3f(left - further);
-  }
+    if (has_after) {
+      if (!neighbour(row + 2 * dr, col + 2 * dc, further)) return false;
+      direction = further - after;
+    } else {
+      if (!neighbour(row - 2 * dr, col - 2 * dc, further)) return false;
+      direction = before - further;
+    }
+    return true;
+  };
+  Eigen::Vector3f along_col, along_row;
+  if (!along(has_up, up, has_down, down, s_row, 0, along_col)) return false;
+  if (!along(has_left, left, has_right, right, 0, s_col, along_row)) return false;
   Eigen::Vector3f n = along_row.cross(along_col);
   const float norm = n.norm();
   if (!(norm > 1e-12f)) return false;
