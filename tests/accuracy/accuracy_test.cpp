@@ -287,18 +287,28 @@ fs::path default_with_runner_line(const lvo::test::TempDir& dir, const std::stri
   return config;
 }
 
-TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
+/// default.yaml and default.yaml + `line` (runner section) on the 40-scan walk; prints both rows.
+struct DefaultAndVariant {
+  RunResult plain, variant;
+};
+DefaultAndVariant run_default_and_variant(const std::string& line) {
   const fs::path seq = sequence("urban", "walk", kWalkScans);
-  lvo::test::TempDir dir("lvo_two_pass");
-  const fs::path config = default_with_runner_line(dir, "deskew_two_pass: true");
-  ASSERT_FALSE(config.empty());
-  const RunResult one = run_config(lvo::test::source_dir() / "configs" / "default.yaml", seq);
-  const RunResult two = run_config(config, seq);
-  ASSERT_TRUE(one.ok && two.ok);
-  std::printf("default: step RMSE %.4f m / %.3f deg; with deskew_two_pass %.4f m / %.3f deg\n", one.e.step.t_rmse_m,
-              one.e.step.r_rmse_deg, two.e.step.t_rmse_m, two.e.step.r_rmse_deg);
-  EXPECT_LT(two.e.step.r_rmse_deg, 0.85 * one.e.step.r_rmse_deg);
-  EXPECT_LT(two.e.step.t_rmse_m, 1.2 * one.e.step.t_rmse_m);
+  lvo::test::TempDir dir("lvo_default_variant");
+  const fs::path config = default_with_runner_line(dir, line);
+  DefaultAndVariant out;
+  if (config.empty()) return out;
+  out.plain = run_config(lvo::test::source_dir() / "configs" / "default.yaml", seq);
+  out.variant = run_config(config, seq);
+  std::printf("default: step RMSE %.4f m / %.3f deg; with %s %.4f m / %.3f deg\n", out.plain.e.step.t_rmse_m,
+              out.plain.e.step.r_rmse_deg, line.c_str(), out.variant.e.step.t_rmse_m, out.variant.e.step.r_rmse_deg);
+  return out;
+}
+
+TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
+  const DefaultAndVariant r = run_default_and_variant("deskew_two_pass: true");
+  ASSERT_TRUE(r.plain.ok && r.variant.ok);
+  EXPECT_LT(r.variant.e.step.r_rmse_deg, 0.85 * r.plain.e.step.r_rmse_deg);
+  EXPECT_LT(r.variant.e.step.t_rmse_m, 1.2 * r.plain.e.step.t_rmse_m);
 }
 
 // runner.fixed_lag_smoothing (each step solved again once the next is known, both sweeps deskewed
@@ -307,17 +317,10 @@ TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
 // Measured on the 40-scan walk (2026-12-13, 22:20 UTC): 0.081 -> 0.040 deg, 5.0 -> 3.0 mm; asserted: at least 25 % lower rotation
 // error, translation not more than 20 % higher.
 TEST(FixedLagSmoothing, LowersTheDefaultPerStepRotationError) {
-  const fs::path seq = sequence("urban", "walk", kWalkScans);
-  lvo::test::TempDir dir("lvo_smoothing");
-  const fs::path config = default_with_runner_line(dir, "fixed_lag_smoothing: true");
-  ASSERT_FALSE(config.empty());
-  const RunResult causal = run_config(lvo::test::source_dir() / "configs" / "default.yaml", seq);
-  const RunResult smoothed = run_config(config, seq);
-  ASSERT_TRUE(causal.ok && smoothed.ok);
-  std::printf("default: step RMSE %.4f m / %.3f deg; with fixed_lag_smoothing %.4f m / %.3f deg\n",
-              causal.e.step.t_rmse_m, causal.e.step.r_rmse_deg, smoothed.e.step.t_rmse_m, smoothed.e.step.r_rmse_deg);
-  EXPECT_LT(smoothed.e.step.r_rmse_deg, 0.75 * causal.e.step.r_rmse_deg);
-  EXPECT_LT(smoothed.e.step.t_rmse_m, 1.2 * causal.e.step.t_rmse_m);
+  const DefaultAndVariant r = run_default_and_variant("fixed_lag_smoothing: true");
+  ASSERT_TRUE(r.plain.ok && r.variant.ok);
+  EXPECT_LT(r.variant.e.step.r_rmse_deg, 0.75 * r.plain.e.step.r_rmse_deg);
+  EXPECT_LT(r.variant.e.step.t_rmse_m, 1.2 * r.plain.e.step.t_rmse_m);
 }
 
 }  // namespace
