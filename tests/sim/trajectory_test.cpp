@@ -1,6 +1,8 @@
 // Trajectories: the routes are smooth, walking has a walker's speed, bob and turns, the loop
 // returns exactly to its start, crawl is slow, spin turns at 120 deg/s; RoundedPath geometry.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -77,6 +79,24 @@ TEST(Walk, HasAWalkersSpeedBobAndTurns) {
   EXPECT_GT(t.T_world_sensor(20.0).translation().z() - t.T_world_sensor(2.0).translation().z(), 0.8);
   // Starts from standing.
   EXPECT_LT((t.T_world_sensor(0.1).translation() - t.T_world_sensor(0.0).translation()).norm(), 0.02);
+}
+
+// The height follows a smoothed ground: climbing the first 20 s (stairs and kerbs included) the
+// sensor never moves vertically faster than a person climbing stairs. (Averaging a few point
+// samples of the ground made it jump 3.5 cm in no time at every stair edge.)
+TEST(Walk, ClimbsStairsWithoutJumps) {
+  const auto scene = build_scene(SceneKind::Urban, 1);
+  const Trajectory t = make_trajectory(TrajectoryKind::Walk, *scene, 30.0, 1);
+  const double dt_s = 0.001;
+  double max_vertical_speed_mps = 0;
+  double z_prev = t.T_world_sensor(0.0).translation().z();
+  for (double s = dt_s; s <= 20.0; s += dt_s) {
+    const double z = t.T_world_sensor(s).translation().z();
+    max_vertical_speed_mps = std::max(max_vertical_speed_mps, std::abs(z - z_prev) / dt_s);
+    z_prev = z;
+  }
+  std::printf("walk: largest vertical speed in the first 20 s %.2f m/s\n", max_vertical_speed_mps);
+  EXPECT_LT(max_vertical_speed_mps, 1.5);
 }
 
 TEST(Crawl, IsSlow) {
