@@ -86,8 +86,9 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
                           "the dense points and only have to hold what the geometry cannot observe; 0 = point-to-plane alone."),
         ParamSpec::Double("feature_kernel_scale_m", 0.05, 1e-4, 10.0, "m", "Huber scale of the feature residuals."),
         ParamSpec::Bool("use_weights", true, "Weight each feature pair by its weight field (lifting confidence)."),
-        ParamSpec::Double("degenerate_eigenvalue_ratio", 1e-3, 0.0, 1.0, "",
-                          "Directions with less information than this fraction of the best one keep the seed."),
+        ParamSpec::Double("degenerate_eigenvalue_ratio", 1e-5, 0.0, 1.0, "",
+                          "Directions with less information than this fraction of the best one keep the seed (numerically "
+                          "singular ones; with continuous time a rotation against the angular velocity sits at 1e-3..3e-3)."),
         ParamSpec::Double("max_correction_m", 0.5, 0.0, 100.0, "m",
                           "A dense result further from the seed is not trusted (feature solution instead)."),
         ParamSpec::Double("max_correction_deg", 5.0, 0.0, 180.0, "deg", "... or turned more than this."),

@@ -56,8 +56,11 @@ struct SolverOptions {
   double feature_kernel_scale_m = 0.05; ///< Huber scale of the feature residual norm
   bool use_feature_weights = true;      ///< multiply by the correspondences' weight field
   /// Eigen-directions of the (lever-arm scaled) normal matrix with less than this fraction of
-  /// the largest eigenvalue are not updated (degenerate).
-  double degenerate_eigenvalue_ratio = 1e-3;
+  /// the largest eigenvalue are not updated (degenerate). Not larger: with continuous time the
+  /// weakest direction is always a rotation traded against the angular velocity (the pose at the
+  /// sweep's start against the rate through it) at 1e-3 to 3e-3 of the largest eigenvalue, in
+  /// every simulated scene; 1e-3 froze it at the seed on some steps and not on others.
+  double degenerate_eigenvalue_ratio = 1e-5;
   double max_correction_m = 0.5;    ///< the dense result may move this far from the seed ...
   double max_correction_rad = 0.087;  ///< ... and turn this much, or it is not trusted
   /// Continuous time (with an active CurrentSweep): how far the sweep velocity may leave the
