@@ -158,13 +158,14 @@ INSTANTIATE_TEST_SUITE_P(Configs, Shipped, ::testing::ValuesIn(shipped_configs()
 // error. The sliding is asserted on the hallway below.
 // Measured 2026-12-13 19:50 UTC (commit dc5f1ae; default and klt_ambient_p2plane 20:20 UTC with
 // normal_min_baseline_m 0.1; those and geometry_only at 22:20 UTC with p2plane's normals free of
-// their centre point), --gtest_filter='Configs/Corridor.*'.
+// their centre point; again at 23:10 UTC, commit d05e55e, with p2plane's degenerate_eigenvalue_ratio
+// 1e-5), --gtest_filter='Configs/Corridor.*'.
 constexpr double kFloorAlong_m = 0.02;
 constexpr Measured kCorridorMeasured[] = {
-    {"geometry_only", -0.0664, 0},
-    {"klt_ambient_p2plane", 0.0107, 0},
+    {"geometry_only", -0.0688, 0},
+    {"klt_ambient_p2plane", 0.0102, 0},
     {"combined", -0.3113, 0},
-    {"default", 0.0107, 0},
+    {"default", 0.0102, 0},
 };
 
 class Corridor : public ::testing::TestWithParam<fs::path> {};
