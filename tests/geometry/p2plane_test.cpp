@@ -506,45 +506,63 @@ TEST(P2PlaneSweep, RecoversTheMotionBetweenDeskewedScans) {
 
 namespace {
 
-// The host deskews the current scan with a guess (the last sweep's velocity); a hand-held sensor
-// pitches within the sweep, so the guess misses ~20 deg/s. Continuous time estimates the miss
-// with the pose; a rigid fit of the bent scan cannot.
-TEST(P2PlaneSweep, EstimatesWhatTheHostsSweepVelocityGuessMissed) {
-  const SweepPair pair;
-  lvo::SweepVelocity guess = pair.velocity;
-  const Eigen::Vector3d missed_angular(0.05, 0.35, -0.1), missed_linear(0.0, 0.0, 0.05);
-  guess.angular_rad_per_s -= missed_angular;
-  guess.linear_m_per_s -= missed_linear;
+/// The host deskews the current scan with a guess (the last sweep's velocity); a hand-held sensor
+/// pitches within the sweep, so the guess misses ~20 deg/s (`missed_*`). Features as the lift
+/// gives them: the guess-deskewed current point, its firing time, and the true point in the
+/// previous frame.
+struct BentSweep {
+  SweepPair pair;
+  const Eigen::Vector3d missed_angular{0.05, 0.35, -0.1}, missed_linear{0.0, 0.0, 0.05};
   lvo::LidarScan cur_guess;
-  lvo::deskew_scan(pair.cur_raw, guess, cur_guess);
-  double applied[6];
-  as_array(guess, applied);
   lvo::p2plane::CurrentSweep sweep;
-  sweep.set(applied, nullptr, cur_guess.column_timestamp_ns.data(), cur_guess.sensor->pixel_shift_by_row.data(), cur_guess.height,
-            cur_guess.width);
-  ASSERT_TRUE(sweep.active());
-
-  // Features as the lift gives them: the guess-deskewed current point, its firing time, and the
-  // true point in the previous frame.
-  FeatureSet f;
+  FeatureSet features;
   std::vector<double> times_s;
-  std::mt19937_64 rng(31);
-  std::uniform_int_distribution<std::size_t> pixel(0, cur_guess.valid.size() - 1);
-  std::normal_distribution<double> noise(0.0, 0.02);
-  while (f.p_cur_m.size() < 300) {
-    const std::size_t i = pixel(rng);
-    if (!cur_guess.valid[i] || cur_guess.range_m[i] < 1.0f) continue;
-    const int row = static_cast<int>(i / cur_guess.width), col = static_cast<int>(i % cur_guess.width);
-    f.p_cur_m.emplace_back(cur_guess.xyz_m[3 * i], cur_guess.xyz_m[3 * i + 1], cur_guess.xyz_m[3 * i + 2]);
-    const Eigen::Vector3d p_true(pair.cur.xyz_m[3 * i], pair.cur.xyz_m[3 * i + 1], pair.cur.xyz_m[3 * i + 2]);
-    f.p_prev_m.push_back(pair.truth.apply(p_true) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
-    f.weight.push_back(1.0);
-    f.indices.push_back(static_cast<uint32_t>(f.indices.size()));
-    times_s.push_back(sweep.tau_s(sweep.column(row, col)));
+  lvo::p2plane::SweepUndo undo;
+
+  BentSweep() {
+    lvo::SweepVelocity guess = pair.velocity;
+    guess.angular_rad_per_s -= missed_angular;
+    guess.linear_m_per_s -= missed_linear;
+    lvo::deskew_scan(pair.cur_raw, guess, cur_guess);
+    double applied[6];
+    as_array(guess, applied);
+    sweep.set(applied, nullptr, cur_guess.column_timestamp_ns.data(), cur_guess.sensor->pixel_shift_by_row.data(),
+              cur_guess.height, cur_guess.width);
+    std::mt19937_64 rng(31);
+    std::uniform_int_distribution<std::size_t> pixel(0, cur_guess.valid.size() - 1);
+    std::normal_distribution<double> noise(0.0, 0.02);
+    FeatureSet& f = features;
+    while (f.p_cur_m.size() < 300) {
+      const std::size_t i = pixel(rng);
+      if (!cur_guess.valid[i] || cur_guess.range_m[i] < 1.0f) continue;
+      const int row = static_cast<int>(i / cur_guess.width), col = static_cast<int>(i % cur_guess.width);
+      f.p_cur_m.emplace_back(cur_guess.xyz_m[3 * i], cur_guess.xyz_m[3 * i + 1], cur_guess.xyz_m[3 * i + 2]);
+      const Eigen::Vector3d p_true(pair.cur.xyz_m[3 * i], pair.cur.xyz_m[3 * i + 1], pair.cur.xyz_m[3 * i + 2]);
+      f.p_prev_m.push_back(pair.truth.apply(p_true) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+      f.weight.push_back(1.0);
+      f.indices.push_back(static_cast<uint32_t>(f.indices.size()));
+      times_s.push_back(sweep.tau_s(sweep.column(row, col)));
+    }
+    undo = pair.undo_of(pair.prev);
   }
-  lvo::p2plane::FeatureTerms terms = f.terms();
-  terms.time_cur_s = times_s;
-  const lvo::p2plane::SweepUndo undo = pair.undo_of(pair.prev);
+
+  lvo::p2plane::FeatureTerms terms() const {
+    lvo::p2plane::FeatureTerms t = features.terms();
+    t.time_cur_s = times_s;
+    return t;
+  }
+};
+
+// Continuous time estimates the miss with the pose; a rigid fit of the bent scan cannot.
+TEST(P2PlaneSweep, EstimatesWhatTheHostsSweepVelocityGuessMissed) {
+  BentSweep bent;
+  ASSERT_TRUE(bent.sweep.active());
+  const SweepPair& pair = bent.pair;
+  const lvo::LidarScan& cur_guess = bent.cur_guess;
+  const lvo::p2plane::FeatureTerms terms = bent.terms();
+  const lvo::p2plane::SweepUndo& undo = bent.undo;
+  lvo::p2plane::CurrentSweep& sweep = bent.sweep;
+  const Eigen::Vector3d& missed_angular = bent.missed_angular;
   const RigidMotion seed = perturbed(pair.truth);
 
   PointToPlaneSolver rigid{SolverOptions{}};
@@ -566,6 +584,33 @@ TEST(P2PlaneSweep, EstimatesWhatTheHostsSweepVelocityGuessMissed) {
   EXPECT_LT((r.angular_correction_rad_per_s - missed_angular).norm(), 0.05);
   EXPECT_GT(rotation_error_deg(r0.T_prev_cur, pair.truth), 2.0 * rotation_error_deg(r.T_prev_cur, pair.truth))
       << "the rigid fit of the bent scan is worse";
+}
+
+// Problem 9 of docs/ACCURACY.md: with continuous time the weakest direction of the system is the
+// pose's rotation traded against the sweep's angular velocity (pivoting the sweep about its
+// middle), a few 1e-3 of the strongest. It is observed, so it must be solved, not frozen as
+// degenerate: degenerate_eigenvalue_ratio has to sit far below it (at 1e-3 it was dropped on
+// some steps, keeping the seed's error there: loop ATE 0.150 -> 0.040 m once solved).
+TEST(P2PlaneSweep, TheRotationAgainstTheSweepRateIsSolvedNotFrozenAsDegenerate) {
+  BentSweep bent;
+  const SolverOptions defaults;
+  PointToPlaneSolver solver{defaults};
+  const DenseResult r =
+      solver.solve(cloud_of(bent.pair.prev), cloud_of(bent.cur_guess), bent.terms(), perturbed(bent.pair.truth), &bent.undo,
+                   &bent.sweep);
+  std::printf("bent current scan, continuous time: weakest / largest eigenvalue %.2e, %zu degenerate (threshold %.0e)\n",
+              r.weakest_eigenvalue_ratio, r.degenerate_directions, defaults.degenerate_eigenvalue_ratio);
+  ASSERT_TRUE(r.dense_ok) << r.failure;
+  EXPECT_EQ(r.degenerate_directions, 0u);
+  EXPECT_GT(r.weakest_eigenvalue_ratio, 50.0 * defaults.degenerate_eigenvalue_ratio)
+      << "the threshold must leave a wide margin below the continuous-time system's weakest direction";
+  // The same scene without continuous time: a well-conditioned rigid system.
+  PointToPlaneSolver rigid{defaults};
+  const DenseResult r0 = rigid.solve(cloud_of(bent.pair.prev), cloud_of(bent.pair.cur), bent.features.terms(),
+                                     perturbed(bent.pair.truth), &bent.undo, nullptr);
+  std::printf("the same pair, rigid: weakest / largest eigenvalue %.2e\n", r0.weakest_eigenvalue_ratio);
+  ASSERT_TRUE(r0.dense_ok) << r0.failure;
+  EXPECT_GT(r0.weakest_eigenvalue_ratio, 10.0 * r.weakest_eigenvalue_ratio) << "the weak direction is the sweep's";
 }
 
 }  // namespace

@@ -327,6 +327,7 @@ PointToPlaneSolver::Step PointToPlaneSolver::solve_step(const NormalEquations& n
   const auto& lambda = eig.eigenvalues();  // ascending
   const double lambda_max = lambda[dim - 1];
   if (!(lambda_max > 0.0)) return step;
+  step.weakest_ratio = std::max(0.0, lambda[0] / lambda_max);
   // Gauss-Newton step restricted to the well-observed eigen-directions (solution remapping).
   VectorX12 xs = VectorX12::Zero(dim);
   for (int k = 0; k < dim; ++k) {
@@ -443,6 +444,7 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
   result.rmse_m = std::sqrt(ne.inlier_sq_sum_m2 / static_cast<double>(ne.inliers));
   result.condition = step.condition;
   result.degenerate_directions = step.degenerate;
+  result.weakest_eigenvalue_ratio = step.weakest_ratio;
   if (continuous_time()) {
     result.has_sweep_velocity = true;
     result.angular_correction_rad_per_s = cur_sweep_->angular_correction();

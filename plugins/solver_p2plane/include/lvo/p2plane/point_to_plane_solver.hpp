@@ -88,6 +88,9 @@ struct DenseResult {
   /// RMS sample range (so both blocks are in metres): 0 = some direction is not observed.
   double condition = 0.0;
   std::size_t degenerate_directions = 0;  ///< directions not updated at the last iteration
+  /// Smallest / largest eigenvalue of the whole scaled system at the last iteration (pose and,
+  /// with continuous time, the sweep velocity): what degenerate_eigenvalue_ratio is compared with.
+  double weakest_eigenvalue_ratio = 0.0;
   bool has_sweep_velocity = false;        ///< the current sweep's velocity correction was estimated
   Eigen::Vector3d angular_correction_rad_per_s = Eigen::Vector3d::Zero();  ///< current frame
   Eigen::Vector3d linear_correction_m_per_s = Eigen::Vector3d::Zero();
@@ -126,6 +129,7 @@ class PointToPlaneSolver {
   struct Step {
     VectorNd xi = VectorNd::Zero();
     double condition = 0.0;  ///< of the pose block
+    double weakest_ratio = 0.0;  ///< of the whole system
     std::size_t degenerate = 0;
     bool finite = false;
   };
