@@ -4,7 +4,8 @@
 // feature inliers kept in the cost.
 //
 // Never worse than the seed: when the dense part cannot work (no scans, too few associations, a
-// result far from the seed) the feature solution is returned as umeyama would return it. The two
+// result far from the seed) from the feature seed nor (retry_from_hint) from the runner's
+// prediction, the feature solution is returned as umeyama would return it. The two
 // cases are told apart by the pose: dense -> rmse_m is the point-to-plane RMS (mm level),
 // num_used = dense residuals + feature pairs, condition from the combined normal matrix;
 // fallback -> rmse_m is the feature point-to-point RMS, num_used = feature pairs, condition the
@@ -20,6 +21,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lvo/geometry/abi_points.hpp"
@@ -47,6 +49,9 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
         ParamSpec::String("seed", "features", "features|hint",
                           "Start from Umeyama on the feature inliers, or from the runner's constant-velocity hint "
                           "(geometry-only demos; the features are then only the fallback)."),
+        ParamSpec::Bool("retry_from_hint", true,
+                        "When the dense alignment from the feature seed fails (too few inliers, or it ends too far from the "
+                        "seed), try once more from the runner's motion prediction before returning the feature solution."),
         ParamSpec::Int("row_stride", 2, 1, 64, "px", "Dense term uses every row_stride-th row of the current scan."),
         ParamSpec::Int("col_stride", 4, 1, 256, "px", "... and every col_stride-th column; larger is faster, noisier."),
         ParamSpec::Int("window_rows", 0, 0, 8, "px",
@@ -110,6 +115,7 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
 
   explicit PointToPlaneSolverPlugin(const lvo::sdk::Params& params)
       : seed_from_hint_(params.get_string("seed") == "hint"),
+        retry_from_hint_(params.get_bool("retry_from_hint")),
         continuous_time_(params.get_bool("continuous_time")),
         use_weights_(params.get_bool("use_weights")),
         limits_(lvo::geometry::degeneracy_limits_from(params)),
@@ -131,8 +137,15 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
     set_sweeps(input, out);
     lvo::p2plane::FeatureTerms features{pairs, subset_};
     if (cur_sweep_.active()) features.time_cur_s = std::span<const double>(input.time_cur_s, input.count);
-    const lvo::p2plane::DenseResult dense =
+    lvo::p2plane::DenseResult dense =
         solver_.solve(cloud_of(input.scan_prev), cloud_of(input.scan_cur), features, seed, &prev_sweep_, &cur_sweep_);
+    // A feature seed can be far off when RANSAC settled on outliers (half the matches on a
+    // corridor corner); the host's constant-velocity prediction is a second, independent seed.
+    if (!dense.dense_ok && retry_from_hint_ && hint && !seed_from_hint_) {
+      lvo::p2plane::DenseResult retry =
+          solver_.solve(cloud_of(input.scan_prev), cloud_of(input.scan_cur), features, *hint, &prev_sweep_, &cur_sweep_);
+      if (retry.dense_ok) dense = std::move(retry);
+    }
     if (dense.dense_ok) {
       lvo::sdk::to_array(dense.T_prev_cur.matrix(), out.T_prev_cur);
       out.rmse_m = dense.rmse_m;
@@ -244,6 +257,7 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
   }
 
   bool seed_from_hint_;
+  bool retry_from_hint_;
   bool continuous_time_;
   bool use_weights_;
   lvo::geometry::DegeneracyLimits limits_;

@@ -259,7 +259,8 @@ const lvo::host::PluginInfo& p2plane_info() {
 
 /// The plugin with its declared defaults, then `overrides` (as the YAML layer fills them).
 std::unique_ptr<lvo::host::SolverInstance> make_p2plane(const std::vector<std::pair<std::string, std::string>>& strings = {},
-                                                        const std::vector<std::pair<std::string, double>>& numbers = {}) {
+                                                        const std::vector<std::pair<std::string, double>>& numbers = {},
+                                                        const std::vector<std::pair<std::string, bool>>& bools = {}) {
   const lvo::host::PluginInfo& info = p2plane_info();
   lvo::host::ParamValues v;
   for (const auto& q : info.params) {
@@ -270,6 +271,7 @@ std::unique_ptr<lvo::host::SolverInstance> make_p2plane(const std::vector<std::p
   }
   for (const auto& [name, value] : strings) v.set_string(name, value);
   for (const auto& [name, value] : numbers) v.set_double(name, value);
+  for (const auto& [name, value] : bools) v.set_bool(name, value);
   return std::make_unique<lvo::host::SolverInstance>(info, v);
 }
 
@@ -337,6 +339,37 @@ TEST(P2PlanePlugin, SeedsFromTheHintWhenAskedAndFromTheFeaturesByDefault) {
   lvo_pose_out out{};
   make_p2plane({{"seed", "hint"}}, {{"feature_weight", 0.0}})->solve(no_hint.input, out);
   EXPECT_LT(std::abs((pose_of(out).t_prev_cur - truth.t_prev_cur).dot(pair.axis_prev())), 0.005);
+}
+
+// RANSAC can settle on outliers (half the matches on a corridor corner): the feature seed is
+// then degrees off, and the dense alignment from it is refused when it ends beyond
+// max_correction_deg (here 2 deg, and feature_weight 0 so that nothing holds the dense part at
+// the wrong seed). The runner's prediction is a second, independent seed to try before
+// returning the feature solution.
+TEST(P2PlanePlugin, RetriesFromTheHintWhenTheDenseAlignmentFromTheFeatureSeedIsRefused) {
+  const UrbanPair pair;
+  const lvo::LidarScan prev = render(*pair.scene, pair.T_world_prev, true, 7);
+  const lvo::LidarScan cur = render(*pair.scene, pair.T_world_prev * pair.T_prev_cur, true, 8);
+  const lvo_scan_view prev_view = lvo::make_scan_view(prev), cur_view = lvo::make_scan_view(cur);
+  const RigidMotion truth = motion_of(pair.T_prev_cur);
+  const RigidMotion wrong = motion_of(isometry(Eigen::Vector3d(0.0, 0.0, 3.0) * kDeg, Eigen::Vector3d(0.1, 0.0, 0.0)) *
+                                      pair.T_prev_cur);  // features that agree on a wrong motion
+  const auto pairs = abi_pairs(features_of(cur, wrong, 200, 0.02, 12));
+  const RigidMotion hint = perturbed(truth);  // a constant-velocity prediction: half a degree off
+  SolveCall call(pairs, &prev_view, &cur_view, &hint);
+  const std::vector<std::pair<std::string, double>> strict = {{"feature_weight", 0.0}, {"max_correction_deg", 2.0}};
+
+  lvo_pose_out retried{}, features_only{};
+  make_p2plane({}, strict)->solve(call.input, retried);
+  make_p2plane({}, strict, {{"retry_from_hint", false}})->solve(call.input, features_only);
+  std::printf("feature seed 3 deg off: with the retry %.4f deg / %.2f mm from the truth (rmse %.1f mm); without %.2f deg "
+              "(rmse %.1f mm)\n",
+              rotation_error_deg(pose_of(retried), truth), 1e3 * translation_error_m(pose_of(retried), truth),
+              1e3 * retried.rmse_m, rotation_error_deg(pose_of(features_only), truth), 1e3 * features_only.rmse_m);
+  EXPECT_LT(rotation_error_deg(pose_of(retried), truth), 0.05);
+  EXPECT_LT(translation_error_m(pose_of(retried), truth), 0.005);
+  EXPECT_LT(retried.rmse_m, 0.05) << "the dense point-to-plane RMS, not the features'";
+  EXPECT_GT(rotation_error_deg(pose_of(features_only), truth), 2.5) << "without it: the feature solution";
 }
 
 TEST(P2PlanePlugin, DegenerateScansFallBackToTheFeatureSolutionAndNoSeedIsInsufficientData) {
