@@ -368,8 +368,9 @@ TEST(P2PlanePlugin, RetriesFromTheHintWhenTheDenseAlignmentFromTheFeatureSeedIsR
               1e3 * retried.rmse_m, rotation_error_deg(pose_of(features_only), truth), 1e3 * features_only.rmse_m);
   EXPECT_LT(rotation_error_deg(pose_of(retried), truth), 0.05);
   EXPECT_LT(translation_error_m(pose_of(retried), truth), 0.005);
-  EXPECT_LT(retried.rmse_m, 0.05) << "the dense point-to-plane RMS, not the features'";
+  EXPECT_GT(retried.num_used, pairs.size()) << "the dense result (dense residuals + feature pairs)";
   EXPECT_GT(rotation_error_deg(pose_of(features_only), truth), 2.5) << "without it: the feature solution";
+  EXPECT_LE(features_only.num_used, pairs.size());
 }
 
 TEST(P2PlanePlugin, DegenerateScansFallBackToTheFeatureSolutionAndNoSeedIsInsufficientData) {
