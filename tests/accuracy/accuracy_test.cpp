@@ -42,7 +42,8 @@ constexpr double kFactor = 1.5, kFloorT_m = 0.003, kFloorR_deg = 0.03;
 // klt_ambient_p2plane again at 19:50 UTC after the first-step deskew and default.yaml's faster
 // KLT/p2plane settings, commit dc5f1ae; default and klt_ambient_p2plane at 20:20 UTC with
 // normal_min_baseline_m 0.1; default, klt_ambient_p2plane and geometry_only at 22:20 UTC with
-// p2plane's normals free of their centre point) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
+// p2plane's normals free of their centre point; default and klt_ambient_p2plane at 00:55 UTC on
+// 12-14 with 8 Gauss-Newton iterations, commit after 75c9b7d) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
 // --gtest_filter='Configs/Shipped.*'` (prints these rows), Release build.
 struct Measured {
   const char* config;
@@ -53,10 +54,10 @@ constexpr Measured kMeasured[] = {
     {"brisk_intensity", 0.0204, 0.745},
     {"brisk_range", 0.0402, 0.717},
     {"combined", 0.0080, 0.102},
-    {"default", 0.0050, 0.081},
+    {"default", 0.0048, 0.080},
     {"geometry_only", 0.0054, 0.062},
     {"klt_ambient", 0.0232, 0.642},
-    {"klt_ambient_p2plane", 0.0050, 0.081},
+    {"klt_ambient_p2plane", 0.0048, 0.080},
     {"klt_intensity", 0.0244, 0.627},
     {"klt_range", 0.0497, 0.502},
     {"orb_ambient", 0.0245, 0.586},
@@ -159,13 +160,14 @@ INSTANTIATE_TEST_SUITE_P(Configs, Shipped, ::testing::ValuesIn(shipped_configs()
 // Measured 2026-12-13 19:50 UTC (commit dc5f1ae; default and klt_ambient_p2plane 20:20 UTC with
 // normal_min_baseline_m 0.1; those and geometry_only at 22:20 UTC with p2plane's normals free of
 // their centre point; again at 23:10 UTC, commit d05e55e, with p2plane's degenerate_eigenvalue_ratio
-// 1e-5), --gtest_filter='Configs/Corridor.*'.
+// 1e-5; default and klt_ambient_p2plane with 8 iterations at 00:55 UTC on 12-14),
+// --gtest_filter='Configs/Corridor.*'.
 constexpr double kFloorAlong_m = 0.02;
 constexpr Measured kCorridorMeasured[] = {
     {"geometry_only", -0.0688, 0},
-    {"klt_ambient_p2plane", 0.0102, 0},
+    {"klt_ambient_p2plane", 0.0107, 0},
     {"combined", -0.3113, 0},
-    {"default", 0.0102, 0},
+    {"default", 0.0107, 0},
 };
 
 class Corridor : public ::testing::TestWithParam<fs::path> {};
@@ -205,16 +207,17 @@ INSTANTIATE_TEST_SUITE_P(Configs, Corridor, ::testing::ValuesIn(corridor_configs
 // feature_weight 0, seeded by constant velocity) must lose more than kSlideFraction of the path
 // along the axis, while the image-feature pipelines keep their measured along-axis error (bound
 // as for the ring: 1.5 x |measured| + 0.02 m). Measured 2026-12-13 19:50 UTC (commit dc5f1ae; default and
-// klt_ambient_p2plane 20:20 UTC; those and geometry_only 22:20 UTC, normals free of their centre)
+// klt_ambient_p2plane 20:20 UTC; those and geometry_only 22:20 UTC, normals free of their centre;
+// default and klt_ambient_p2plane 00:55 UTC on 12-14, 8 iterations)
 // with LVO_ACCURACY_PRINT=1 --gtest_filter='Configs/Hallway.*', Release build; GT path 4.40 m.
 // geometry_only's row is for the record: it is held to the fraction (measured -92.1 %: it keeps
 // the near-zero speed of the first steps from standing), not to the row.
 constexpr double kSlideFraction = 0.5;
 constexpr Measured kHallwayMeasured[] = {
     {"geometry_only", -4.0534, 0},        // -92.1 % of the path
-    {"klt_ambient_p2plane", -0.0134, 0},  // -0.3 %, bound 0.040 m (0.9 %)
+    {"klt_ambient_p2plane", +0.0057, 0},  // +0.1 %, bound 0.029 m (0.7 %)
     {"combined", -0.0250, 0},             // -0.6 %, bound 0.058 m (1.3 %)
-    {"default", -0.0134, 0},              // -0.3 %, bound 0.040 m (0.9 %)
+    {"default", +0.0057, 0},              // +0.1 %, bound 0.029 m (0.7 %)
 };
 
 class Hallway : public ::testing::TestWithParam<fs::path> {};
@@ -269,7 +272,8 @@ TEST(FirstStep, DefaultFirstStepIsAsGoodAsTheOthers) {
 // runner.deskew_two_pass (both scans deskewed again with the solved step and the velocity change
 // within each sweep, the step solved again) cuts the per-step rotation error of the default graph.
 // Measured on the 40-scan walk (2026-12-13): 0.077 -> 0.060 deg, 4.8 -> 3.5 mm (0.081 -> 0.063 deg,
-// 4.4 -> 3.3 mm with normal_min_baseline_m 0.1); asserted: at least
+// 4.4 -> 3.3 mm with normal_min_baseline_m 0.1; 0.080 -> 0.062 deg, 4.8 -> 4.0 mm with 8 iterations
+// on 12-14); asserted: at least
 // 15 % lower rotation error. (Over the 1240-scan loop it also lowers the per-step error, 0.138 ->
 // 0.111 deg, but the corridor loop drifts more: docs/ACCURACY.md.)
 /// configs/default.yaml with `line` added to its runner section, written into `dir`.
@@ -315,7 +319,7 @@ TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
 // runner.fixed_lag_smoothing (each step solved again once the next is known, both sweeps deskewed
 // from the motion on either side) cuts the per-step rotation error of the default graph, and the
 // trajectory still has one pose per scan (run_config checks) although each is written a scan late.
-// Measured on the 40-scan walk (2026-12-13, 22:20 UTC): 0.081 -> 0.040 deg, 5.0 -> 3.0 mm; asserted: at least 25 % lower rotation
+// Measured on the 40-scan walk (2026-12-14, 00:55 UTC, 8 iterations): 0.080 -> 0.035 deg, 4.8 -> 2.8 mm; asserted: at least 25 % lower rotation
 // error, translation not more than 20 % higher.
 TEST(FixedLagSmoothing, LowersTheDefaultPerStepRotationError) {
   const DefaultAndVariant r = run_default_and_variant("fixed_lag_smoothing: true");
