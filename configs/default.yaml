@@ -46,9 +46,10 @@ nodes:
     # The plugin's 8 Gauss-Newton iterations (6 were used while a direction of the fit was
     # frozen at random, docs/ACCURACY.md problem 9, and made no difference then; now 8 against 6:
     # per step 5.17 -> 4.88 mm on the walk, 4.45 -> 4.30 mm on the loop, 5.93 -> 5.58 mm in the
-    # hallway, drift walk 0.46 -> 0.41 %, corridor loop 0.39 -> 0.34 %, but loop 0.46 -> 0.50 %;
-    # about 0.6 ms more). The sample strides stay: row_stride 3 or col_stride 6 save about 1 ms but cost 7 % of the
-    # per-step translation error on the walk (row_stride 3: 17 % on the 1240-scan loop).
+    # hallway, drift walk 0.46 -> 0.41 %, corridor loop 0.39 -> 0.33 %, but loop 0.46 -> 0.50 %;
+    # about 0.7 ms more). The sample strides stay: row_stride 3 or col_stride 6 save about 1 ms
+    # but cost 7 % of the per-step translation error on the walk (row_stride 3: 17 % on the
+    # 1240-scan loop).
     # Normals from neighbours at least 10 cm apart: near the sensor adjacent pixels are mm apart
     # and their range noise scatters the normals (corridor loop: 5.5 -> 4.2 mm per step, drift
     # 0.97 -> 0.58 %; hallway along the axis -1.4 -> -0.7 %; urban walk 8.2 -> 8.1 mm, same
