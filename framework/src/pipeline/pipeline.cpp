@@ -155,6 +155,7 @@ struct Pipeline::Impl {
     Eigen::Matrix3d R_before_ref = Eigen::Matrix3d::Identity();  // rotation of the step from that sweep's scan to ref
   };
   std::optional<KeptStep> kept_step;
+  KeptStep spare_step;  // the buffers of the step kept before, refilled next scan (no allocation per scan)
   uint64_t next_frame_id = 1;  // only project() touches it
   std::mutex spare_mutex;      // project() and step() may run on different threads
   std::vector<std::vector<ImageFrame>> spare_frames;
@@ -483,25 +484,26 @@ struct Pipeline::Impl {
     return cur_redo;
   }
 
-  /// The frontends' matches of this step, with what smoothing needs to solve it again later
-  /// (velocity_before is set by the caller, once this step's smoothing of the last one is done).
-  KeptStep keep_step(const std::shared_ptr<const LidarScan>& cur_raw, const StepResult& r, double dt_s,
-                     const lvo_motion_hint& hint) const {
-    KeptStep k;
+  /// Fills `k` (reusing its buffers) with the frontends' matches of this step and what smoothing
+  /// needs to solve it again later (velocity_before is set by the caller, once this step's
+  /// smoothing of the last one is done).
+  void keep_step(const std::shared_ptr<const LidarScan>& cur_raw, const StepResult& r, double dt_s,
+                 const lvo_motion_hint& hint, KeptStep& k) const {
     k.ref_raw = scan_ref_raw;
     k.cur_raw = cur_raw;
     k.T_ref_cur = r.T_prev_cur;
     k.dt_s = dt_s;
     k.hint = hint;
     k.ref_applied = velocity_ref_applied;
+    k.velocity_before.reset();
+    k.R_before_ref.setIdentity();
     k.matches.resize(nodes.size());
     k.matched.assign(nodes.size(), 0);
     for (size_t i = 0; i < nodes.size(); ++i) {
       if (!nodes[i].frontend) continue;
-      k.matches[i] = nodes[i].matches;
+      k.matches[i] = nodes[i].matches;  // copy-assignment keeps k's capacity
       k.matched[i] = nodes[i].produced ? 1 : 0;
     }
-    return k;
   }
 
   /// Fixed-lag smoothing: the kept step (scan k-1 -> k) solved again now that this step (k -> k+1)
@@ -658,17 +660,24 @@ struct Pipeline::Impl {
       velocity_last = velocity_cur_applied;
     }
     if (config.runner.fixed_lag_smoothing) {
-      std::optional<KeptStep> kept;
-      if (r.ok && consecutive && dt_s > 0.0 && scan_ref_raw) kept = keep_step(in.scan, r, dt_s, hint);
-      if (kept) smooth_previous_step(dt_s, r);
-      if (kept && kept_step && kept_step->cur_raw == scan_ref_raw) {
-        // The sweep before the new kept step's reference is the old kept step's: its mean
-        // velocity from that step, as smoothed if it was.
-        const Eigen::Matrix4d T = r.T_prev_cur_previous_smoothed.value_or(kept_step->T_ref_cur);
-        kept->velocity_before = velocity_of_step(T, kept_step->dt_s);
-        kept->R_before_ref = T.topLeftCorner<3, 3>();
+      if (r.ok && consecutive && dt_s > 0.0 && scan_ref_raw) {
+        KeptStep& kept = spare_step;
+        keep_step(in.scan, r, dt_s, hint, kept);
+        smooth_previous_step(dt_s, r);
+        if (kept_step && kept_step->cur_raw == scan_ref_raw) {
+          // The sweep before the new kept step's reference is the old kept step's: its mean
+          // velocity from that step, as smoothed if it was.
+          const Eigen::Matrix4d T = r.T_prev_cur_previous_smoothed.value_or(kept_step->T_ref_cur);
+          kept.velocity_before = velocity_of_step(T, kept_step->dt_s);
+          kept.R_before_ref = T.topLeftCorner<3, 3>();
+        }
+        if (!kept_step) kept_step.emplace();
+        std::swap(*kept_step, kept);
+        kept.ref_raw.reset();  // the old step's buffers stay for the next scan, its scans go
+        kept.cur_raw.reset();
+      } else {
+        kept_step.reset();
       }
-      kept_step = std::move(kept);
     }
     scan_last = cur;
     scan_last_raw = in.scan;
@@ -733,6 +742,7 @@ void Pipeline::reset() {
   impl_->velocity_last_applied = impl_->velocity_ref_applied = SweepVelocity{};
   impl_->velocity_ref_anchor.reset();
   impl_->kept_step.reset();
+  impl_->spare_step = Impl::KeptStep{};
   for (NodeState& s : impl_->nodes) {
     s.frame_prev.invalidate();  // keeps the pixel buffers for the next sequence
     s.frame_cur.invalidate();
