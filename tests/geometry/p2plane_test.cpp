@@ -648,3 +648,70 @@ TEST(P2PlaneSweep, TheRotationAgainstTheSweepRateIsSolvedNotFrozenAsDegenerate) 
 }
 
 }  // namespace
+
+namespace {
+
+/// `scan` with independent Gaussian range noise of sigma_m on every return, along its ray: the
+/// same statistics at every pixel (unlike the simulator's incidence- and signal-dependent noise).
+lvo::LidarScan with_range_noise(const lvo::LidarScan& scan, double sigma_m, uint64_t seed, double sign = 1.0) {
+  lvo::LidarScan noisy = scan;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0.0, sigma_m);
+  for (std::size_t i = 0; i < noisy.range_m.size(); ++i) {
+    if (!noisy.valid[i]) continue;
+    const float range = noisy.range_m[i], noisy_range = range + static_cast<float>(sign * gauss(rng));
+    if (!(noisy_range > 0.5f)) continue;
+    for (int k = 0; k < 3; ++k) noisy.xyz_m[3 * i + k] *= noisy_range / range;
+    noisy.range_m[i] = noisy_range;
+  }
+  return noisy;
+}
+
+// The Jacobian's lever arm must not carry the range noise of the residual it multiplies: with
+// the lever at the current point s = s0 + e d (d the ray), the residual's gradient holds
+// e^2 (d x n)(n . d), which cancels around a rigid sweep but, weighted by the firing time, adds up
+// to an angular velocity, and the pose pivots against it (ACCURACY.md problems 8 and 13). A STATIC
+// sensor, iid range noise of the same size on both scans; each pair is solved again with the
+// noise negated (antithetic draws: the response linear in the noise cancels, a bias does not).
+TEST(P2PlaneSweep, RangeNoiseOnBothScansDoesNotTurnIntoASweepRate) {
+  std::unique_ptr<lvo::sim::Scene> scene = lvo::sim::build_scene(lvo::sim::SceneKind::Urban, 1);
+  const lvo::sim::Trajectory walk = lvo::sim::make_trajectory(lvo::sim::TrajectoryKind::Walk, *scene, 30.0, 1);
+  const double zero[6] = {0, 0, 0, 0, 0, 0};
+  SolverOptions options;
+  options.feature_weight = 0.0;  // the dense term alone
+  options.normals.min_baseline_m = 0.1;  // as in default.yaml
+  constexpr double kSigmaM = 0.08;
+  constexpr int kPlaces = 36, kDraws = 3;
+  auto rate_of = [&](const lvo::LidarScan& prev, const lvo::LidarScan& cur) {
+    lvo::p2plane::SweepUndo undo;
+    undo.set(zero, nullptr, prev.column_timestamp_ns.data(), prev.sensor->pixel_shift_by_row.data(), prev.height, prev.width);
+    lvo::p2plane::CurrentSweep sweep;
+    sweep.set(zero, nullptr, cur.column_timestamp_ns.data(), cur.sensor->pixel_shift_by_row.data(), cur.height, cur.width);
+    PointToPlaneSolver solver{options};
+    const DenseResult r = solver.solve(cloud_of(prev), cloud_of(cur), lvo::p2plane::FeatureTerms{}, RigidMotion{}, &undo, &sweep);
+    EXPECT_TRUE(r.dense_ok) << r.failure;
+    return r.angular_correction_rad_per_s;
+  };
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (int place = 0; place < kPlaces; ++place) {
+    const lvo::LidarScan clean = render(*scene, walk.T_world_sensor(1.0 + 0.75 * place), false);
+    for (int draw = 0; draw < kDraws; ++draw) {
+      const uint64_t seed_a = 1000 * place + 2 * draw, seed_b = seed_a + 1;
+      const Eigen::Vector3d rate_bias =
+          0.5 * (rate_of(with_range_noise(clean, kSigmaM, seed_a), with_range_noise(clean, kSigmaM, seed_b)) +
+                 rate_of(with_range_noise(clean, kSigmaM, seed_a, -1.0), with_range_noise(clean, kSigmaM, seed_b, -1.0)));
+      sum += rate_bias;
+      sum_sq += rate_bias.cwiseAbs2();
+      ++n;
+    }
+  }
+  const Eigen::Vector3d mean = sum / n, se = ((sum_sq / n - mean.cwiseAbs2()) / n).cwiseSqrt();
+  std::printf("static sensor, %.0f mm iid range noise on both scans, %d pairs (each also with the noise negated): "
+              "sweep rate bias (%.5f %.5f %.5f) rad/s, standard error (%.5f %.5f %.5f)\n",
+              1e3 * kSigmaM, n, mean.x(), mean.y(), mean.z(), se.x(), se.y(), se.z());
+  // Measured: roll -0.0017 rad/s (3 standard errors) with the lever at s, -0.0003 at the midpoint.
+  EXPECT_LT(std::abs(mean.x()), 0.0009) << "the range noise biases the roll rate";
+}
+
+}  // namespace

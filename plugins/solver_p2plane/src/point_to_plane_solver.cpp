@@ -192,7 +192,8 @@ void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, 
   // the pose block and C = [R^T, -R^T [t]x; 0, R^T] (exact but for the sweep's own linear
   // displacement, a centimetre against metres of lever arm). So H only needs the moments
   // sum w tau^k u u^T (k = 0, 1, 2), accumulated per firing-time bin (21 products a residual
-  // instead of 78); the gradient uses the exact Jacobian, so the fixed point is exact.
+  // instead of 78); the gradient uses each residual's own Jacobian, so the fixed point does not
+  // depend on the binning.
   constexpr int kBins = 32;
   const double duration_s = ct ? std::max(cur_sweep_->duration_s(), 1e-6) : 1.0;
   std::array<Eigen::Matrix<double, 6, 6>, kBins> H_bin;
@@ -204,18 +205,26 @@ void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, 
     const Eigen::Vector3d n_prev = a.n_prev.cast<double>(), q_prev_m = a.q_prev_m.cast<double>();
     const double r = n_prev.dot(s - q_prev_m);  // point-to-plane residual, metres
     const double w = dense_weight(options_.kernel, r, scale_m);
-    // d r / d xi for T <- Exp(xi) T: u = (s x n, n).
-    u.head<3>() = s.cross(n_prev);
+    // d r / d xi for T <- Exp(xi) T: u = (l x n, n), with the lever arm l at the midpoint of s and
+    // q rather than at s. Why: s and q each carry their scan's range noise e d along the ray; at s
+    // the Jacobian would hold the noise of the residual it multiplies, and E[(e d x n)(n . e d)] =
+    // sigma^2 (d x n)(n . d) does not average out once weighted by the firing time (a sweep-rate
+    // bias, and the pose pivots against it; ACCURACY.md problem 13). At the midpoint the two scans'
+    // terms cancel; at convergence s ~ q, so the step is the same Gauss-Newton step.
+    const Eigen::Vector3d lever_prev_m = 0.5 * (s + q_prev_m);
+    u.head<3>() = lever_prev_m.cross(n_prev);
     u.tail<3>() = n_prev;
     int bin = 0;
     if (ct) {
       const std::size_t column = sample_column_[a.sample];
       const double tau = cur_sweep_->tau_s(column);
       bin = std::clamp(static_cast<int>(tau / duration_s * kBins), 0, kBins - 1);
-      // Exact sweep block: tau (q x R^T n, R^T n), q the rotated raw point.
+      // Exact sweep block: tau (l x R^T n, R^T n), l the lever arm in the current frame (the same
+      // midpoint) without the sweep's own linear displacement.
       const Eigen::Vector3d n_cur = T.R_prev_cur.transpose() * n_prev;
-      const Eigen::Vector3d q = p - cur_sweep_->linear_part_of_column(column);
-      ne.g.segment<3>(6).noalias() += (w * r * tau) * q.cross(n_cur);
+      const Eigen::Vector3d lever_cur_m = T.R_prev_cur.transpose() * (lever_prev_m - T.t_prev_cur) -
+                                          cur_sweep_->linear_part_of_column(column);
+      ne.g.segment<3>(6).noalias() += (w * r * tau) * lever_cur_m.cross(n_cur);
       ne.g.segment<3>(9).noalias() += (w * r * tau) * n_cur;
     }
     Eigen::Matrix<double, 6, 6>& Hb = H_bin[static_cast<std::size_t>(bin)];
