@@ -219,7 +219,7 @@ void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, 
       const std::size_t column = sample_column_[a.sample];
       const double tau = cur_sweep_->tau_s(column);
       bin = std::clamp(static_cast<int>(tau / duration_s * kBins), 0, kBins - 1);
-      // Exact sweep block: tau (l x R^T n, R^T n), l the lever arm in the current frame (the same
+      // Sweep block: tau (l x R^T n, R^T n), l the lever arm in the current frame (the same
       // midpoint) without the sweep's own linear displacement.
       const Eigen::Vector3d n_cur = T.R_prev_cur.transpose() * n_prev;
       const Eigen::Vector3d lever_cur_m = T.R_prev_cur.transpose() * (lever_prev_m - T.t_prev_cur) -
