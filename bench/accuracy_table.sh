@@ -18,10 +18,12 @@
 #               shipped klt_ambient_p2plane, combined (+ p2plane) and default
 #   3 corridor  along-corridor (body x) error of geometry_only vs the feature pipelines on the ring
 #   4 hallway   the same on the hallway, where geometry cannot observe the axis (issue 8 (c))
+#   5 nosweep   the seed's nine on the same walk simulated with --no-sweep-motion (every column
+#               fired from its scan's first pose: no motion distortion), for issue 8 (a)
 # Environment: ACC_WORK (out/accuracy), ACC_OUT ($ACC_WORK/accuracy_tables.md), ACC_JOBS (2,
 # `lvo compare -j`), ACC_SEED (1), ACC_WALK_SCANS, ACC_LOOP_SCANS, ACC_CORRIDOR_SCANS (a loop
 # with fewer scans is the same lap walked faster), ACC_HALLWAY_SCANS (<= 540: the walk turns
-# round 70 m in), ACC_SKIP=grid,ablation,corridor,hallway (leave out),
+# round 70 m in), ACC_SKIP=grid,ablation,corridor,hallway,nosweep (leave out),
 # ACC_REUSE=1 (keep existing comparisons: only redo the tables).
 # The simulations are cached by name only: delete $ACC_WORK/sim-* after `lvo sim` changes.
 # Time on the 2-core machine (2026-12-13, under load from other work): 7.3 min with the
@@ -47,12 +49,13 @@ load_start=$(cut -d' ' -f1 /proc/loadavg)
 commit=$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- configs plugins framework tools || echo ' + uncommitted changes in configs/plugins/framework/tools')
 log() { echo "[accuracy_table $(($(date +%s) - start_s)) s] $*" >&2; }
 
-simulate() {  # scene trajectory scans -> prints the folder (cached; written to .tmp, then renamed)
-  local dir=$work/sim-$1-$2-$3-s$seed
+simulate() {  # scene trajectory scans [nosweep] -> prints the folder (cached; written to .tmp, then renamed)
+  local dir=$work/sim-$1-$2-$3-s$seed${4:+-$4} flags=()
+  [ "${4:-}" = nosweep ] && flags=(--no-sweep-motion)
   if [ ! -f "$dir/scan.pcap" ] || [ ! -f "$dir/gt.tum" ]; then
-    log "simulating $1 $2, $3 scans -> $dir"
+    log "simulating $1 $2, $3 scans ${flags[*]} -> $dir"
     rm -rf "$dir.tmp"
-    "$lvo" sim --scene "$1" --trajectory "$2" --scans "$3" --seed "$seed" -o "$dir.tmp" --log-level warn > /dev/null
+    "$lvo" sim --scene "$1" --trajectory "$2" --scans "$3" --seed "$seed" "${flags[@]}" -o "$dir.tmp" --log-level warn > /dev/null
     rm -rf "$dir" && mv "$dir.tmp" "$dir"
   fi
   echo "$dir"
@@ -134,6 +137,13 @@ degenerate_section() {  # table scene trajectory scans: geometry alone vs the fe
 }
 if [[ $skip != *corridor* ]]; then degenerate_section corridor corridor loop "$corr_n"; fi
 if [[ $skip != *hallway* ]]; then degenerate_section hallway hallway walk "$hall_n"; fi
+if [[ $skip != *nosweep* ]]; then
+  still=$(simulate urban walk "$walk_n" nosweep)
+  seed_nine=()
+  for cfg in configs/{orb,brisk,klt}_{intensity,ambient,range}.yaml; do [ -f "$cfg" ] && seed_nine+=("$cfg"); done
+  compare "$work/grid-nosweep" "$still" "${seed_nine[@]}"
+  sections+=("nosweep|$work/grid-nosweep|$still")
+fi
 
 machine="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores; $(. /etc/os-release && echo "$PRETTY_NAME")"
 btype=$(sed -n 's/^CMAKE_BUILD_TYPE:STRING=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
@@ -211,9 +221,11 @@ for kind, cdir, sim in sections:
     rows = read_csv(cdir)
     gt = read_tum(os.path.join(sim, "gt.tum"))
     simname = os.path.basename(sim)
-    if kind == "grid":
-        out += [f"### Grid: every shipped config on the urban walk ({simname})", "",
-                "Per-step error E_i (docs/METRICS.md §5): population std of x [m] and of roll/pitch/yaw [deg], RMSE of |t| and of the angle; drift over 10..80 m; ATE after SE(3) alignment. Issue target (seed Table 4.1): x std <= 0.056 m, rotation std <= 0.024 deg. `+deskew` rows: the shipped YAML with `runner.deskew: true` added.", "",
+    if kind in ("grid", "nosweep"):
+        out += [f"### Grid: every shipped config on the urban walk ({simname})" if kind == "grid" else
+                f"### The seed's nine on the urban walk without motion distortion ({simname})", "",
+                ("Per-step error E_i (docs/METRICS.md §5): population std of x [m] and of roll/pitch/yaw [deg], RMSE of |t| and of the angle; drift over 10..80 m; ATE after SE(3) alignment. Issue target (seed Table 4.1): x std <= 0.056 m, rotation std <= 0.024 deg. `+deskew` rows: the shipped YAML with `runner.deskew: true` added." if kind == "grid" else
+                 "The same walk simulated with `lvo sim --no-sweep-motion`: every column fired from its scan's first pose, so the scans are not bent by the motion during the sweep (as a sensor that scans instantly would see it; unrealistic for a hand-held lidar). Columns as in the grid."), "",
                 "| config | solver, runner | x std [m] | roll std [deg] | pitch std [deg] | yaw std [deg] | step RMSE t [m] | step RMSE r [deg] | drift [%] | drift [deg/m] | ATE [m] | fallbacks | ms/scan |",
                 "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for label in sorted(rows, key=lambda l: ("+" in l, l)):
