@@ -11,7 +11,7 @@
 #
 # What to change: nodes.features.plugin (orb | brisk | klt), nodes.image.plugin (intensity |
 # ambient | range | reflectivity), nodes.pose.plugin (umeyama: features only, faster),
-# runner.keyframes, runner.fixed_lag_smoothing (each step solved again one scan later: 16-54 %
+# runner.keyframes, runner.fixed_lag_smoothing (each step solved again one scan later: 15-53 %
 # less per-step rotation error for 4-6 ms more a scan and poses written one scan late; README
 # "Pipeline configs"), and any parameter listed by `lvo plugins describe NAME`. Check with
 # `lvo check FILE`.
