@@ -44,7 +44,8 @@ constexpr double kFactor = 1.5, kFloorT_m = 0.003, kFloorR_deg = 0.03;
 // normal_min_baseline_m 0.1; default, klt_ambient_p2plane and geometry_only at 22:20 UTC with
 // p2plane's normals free of their centre point; default and klt_ambient_p2plane at 00:55 UTC on
 // 12-14 with 8 Gauss-Newton iterations, commit after 75c9b7d; default, klt_ambient_p2plane and
-// geometry_only at 01:36 UTC with p2plane's lever arm at the midpoint of the two points) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
+// geometry_only at 01:36 UTC with p2plane's lever arm at the midpoint of the two points; default and
+// klt_ambient_p2plane at 02:22 UTC with runner.keyframe_anchoring) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
 // --gtest_filter='Configs/Shipped.*'` (prints these rows), Release build.
 struct Measured {
   const char* config;
@@ -55,10 +56,10 @@ constexpr Measured kMeasured[] = {
     {"brisk_intensity", 0.0204, 0.745},
     {"brisk_range", 0.0402, 0.717},
     {"combined", 0.0080, 0.102},
-    {"default", 0.0048, 0.081},
+    {"default", 0.0047, 0.081},
     {"geometry_only", 0.0054, 0.062},
     {"klt_ambient", 0.0232, 0.642},
-    {"klt_ambient_p2plane", 0.0048, 0.081},
+    {"klt_ambient_p2plane", 0.0047, 0.081},
     {"klt_intensity", 0.0244, 0.627},
     {"klt_range", 0.0497, 0.502},
     {"orb_ambient", 0.0245, 0.586},
@@ -162,14 +163,15 @@ INSTANTIATE_TEST_SUITE_P(Configs, Shipped, ::testing::ValuesIn(shipped_configs()
 // normal_min_baseline_m 0.1; those and geometry_only at 22:20 UTC with p2plane's normals free of
 // their centre point; again at 23:10 UTC, commit d05e55e, with p2plane's degenerate_eigenvalue_ratio
 // 1e-5; default and klt_ambient_p2plane with 8 iterations at 00:55 UTC on 12-14; those and
-// geometry_only at 01:36 UTC with p2plane's lever arm at the midpoint of the two points),
+// geometry_only at 01:36 UTC with p2plane's lever arm at the midpoint of the two points; default and
+// klt_ambient_p2plane at 02:22 UTC with runner.keyframe_anchoring),
 // --gtest_filter='Configs/Corridor.*'.
 constexpr double kFloorAlong_m = 0.02;
 constexpr Measured kCorridorMeasured[] = {
     {"geometry_only", -0.0668, 0},
-    {"klt_ambient_p2plane", 0.0100, 0},
+    {"klt_ambient_p2plane", -0.0026, 0},
     {"combined", -0.3113, 0},
-    {"default", 0.0100, 0},
+    {"default", -0.0026, 0},
 };
 
 class Corridor : public ::testing::TestWithParam<fs::path> {};
@@ -211,16 +213,16 @@ INSTANTIATE_TEST_SUITE_P(Configs, Corridor, ::testing::ValuesIn(corridor_configs
 // as for the ring: 1.5 x |measured| + 0.02 m). Measured 2026-12-13 19:50 UTC (commit dc5f1ae; default and
 // klt_ambient_p2plane 20:20 UTC; those and geometry_only 22:20 UTC, normals free of their centre;
 // default and klt_ambient_p2plane 00:55 UTC on 12-14, 8 iterations; those and geometry_only 01:36
-// UTC, p2plane's lever arm at the midpoint)
+// UTC, p2plane's lever arm at the midpoint; default and klt_ambient_p2plane 02:22 UTC, keyframe anchoring)
 // with LVO_ACCURACY_PRINT=1 --gtest_filter='Configs/Hallway.*', Release build; GT path 4.40 m.
 // geometry_only's row is for the record: it is held to the fraction (measured -92.4 %: it keeps
 // the near-zero speed of the first steps from standing), not to the row.
 constexpr double kSlideFraction = 0.5;
 constexpr Measured kHallwayMeasured[] = {
     {"geometry_only", -4.0653, 0},        // -92.4 % of the path
-    {"klt_ambient_p2plane", -0.0226, 0},  // -0.5 %, bound 0.054 m (1.2 %)
+    {"klt_ambient_p2plane", -0.0311, 0},  // -0.7 %, bound 0.067 m (1.5 %)
     {"combined", -0.0250, 0},             // -0.6 %, bound 0.058 m (1.3 %)
-    {"default", -0.0226, 0},              // -0.5 %, bound 0.054 m (1.2 %)
+    {"default", -0.0311, 0},              // -0.7 %, bound 0.067 m (1.5 %)
 };
 
 class Hallway : public ::testing::TestWithParam<fs::path> {};

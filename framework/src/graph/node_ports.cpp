@@ -104,6 +104,19 @@ const std::vector<host::ParamInfo>& runner_params() {
       number("keyframe_max_rotation_deg", 10.0, 0.0, 180.0, "deg", "With keyframes: a new keyframe once a scan has rotated more than this from the last."),
       integer("keyframe_min_inliers", 100, 3, 100000,
               "With keyframes: a new keyframe after a step with fewer inliers than this (the overlap is shrinking)."),
+      boolean("keyframe_anchoring", false,
+              "Keep the scan-to-scan steps as the trajectory, but every anchor_every_scans scans also register the scan "
+              "against a keyframe (the anchor; a new one after keyframe_max_translation_m / keyframe_max_rotation_deg) "
+              "with the dense pose solver, and spread a fraction of the difference over the next steps: the per-step "
+              "error of scan-to-scan matching with the drift of a keyframe chain. Needs a pose solver with seed: hint "
+              "(p2plane); not with keyframes."),
+      integer("anchor_every_scans", 4, 1, 1000, "With keyframe_anchoring: scans between registrations against the anchor."),
+      number("anchor_rotation_gain", 0.35, 0.0, 1.0, "",
+             "With keyframe_anchoring: fraction of the rotation between the chained pose and the registration removed per "
+             "registration (0: none, 1: all of it), spread over the next anchor_every_scans steps."),
+      number("anchor_translation_gain", 0.1, 0.0, 1.0, "",
+             "With keyframe_anchoring: the same for the translation (a registration over a metre holds rotation better "
+             "than the chain does, translation less so)."),
   };
   return params;
 }

@@ -238,6 +238,23 @@ void check_reachability(const std::vector<NodeConfig>& nodes, const std::string&
       ctx.fail(graph::child(nodes_yaml, n.name), "nodes." + n.name, "not connected to the output '" + output + "' (nothing consumes it)");
 }
 
+/// runner.keyframe_anchoring registers scans against the anchor with a second instance of the
+/// output solver, seeded by the chained pose and without features: it must be a dense solver
+/// that can start from the runner's hint and run rigid (p2plane's seed / continuous_time /
+/// feature_weight parameters).
+void check_anchor_solver(const NodeConfig& output, const YAML::Node& runner_yaml, const YamlContext& ctx) {
+  bool seed_hint = false, continuous_time = false, feature_weight = false;
+  for (const host::ParamInfo& p : output.plugin_info->params) {
+    if (p.name == "seed") seed_hint = std::find(p.choices.begin(), p.choices.end(), "hint") != p.choices.end();
+    continuous_time = continuous_time || p.name == "continuous_time";
+    feature_weight = feature_weight || p.name == "feature_weight";
+  }
+  if (!(seed_hint && continuous_time && feature_weight))
+    ctx.fail(graph::child(runner_yaml, "keyframe_anchoring"), "runner.keyframe_anchoring",
+             "needs a dense pose solver that can start from the runner's hint (parameters seed: hint, continuous_time, "
+             "feature_weight, e.g. p2plane); the output node '" + output.name + "' is '" + output.plugin + "'");
+}
+
 RunnerConfig read_runner(const YAML::Node& node, const YamlContext& ctx) {
   const host::ParamValues v = graph::validate_params(node, runner_params(), "runner", "the runner", ctx);
   RunnerConfig r;
@@ -251,6 +268,14 @@ RunnerConfig read_runner(const YAML::Node& node, const YamlContext& ctx) {
   r.keyframe_max_translation_m = graph::param_number(v, "keyframe_max_translation_m");
   r.keyframe_max_rotation_deg = graph::param_number(v, "keyframe_max_rotation_deg");
   r.keyframe_min_inliers = static_cast<int>(graph::param_number(v, "keyframe_min_inliers"));
+  r.keyframe_anchoring = graph::param_number(v, "keyframe_anchoring") != 0.0;
+  r.anchor_every_scans = static_cast<int>(graph::param_number(v, "anchor_every_scans"));
+  r.anchor_rotation_gain = graph::param_number(v, "anchor_rotation_gain");
+  r.anchor_translation_gain = graph::param_number(v, "anchor_translation_gain");
+  if (r.keyframe_anchoring && r.keyframes)
+    ctx.fail(graph::child(node, "keyframe_anchoring"), "runner.keyframe_anchoring",
+             "cannot be combined with runner.keyframes (anchoring keeps the scan-to-scan steps and pulls them towards "
+             "registrations against a keyframe; turn one of them off)");
   return r;
 }
 
@@ -287,6 +312,7 @@ PipelineConfig parse_pipeline_config(const std::string& yaml_text, const std::st
   cfg.output_node = choose_output(cfg.nodes, root, ctx);
   check_reachability(cfg.nodes, cfg.output_node, nodes_yaml, ctx);
   cfg.runner = read_runner(root["runner"], ctx);
+  if (cfg.runner.keyframe_anchoring) check_anchor_solver(cfg.node(cfg.output_node), root["runner"], ctx);
   return cfg;
 }
 

@@ -18,6 +18,7 @@
 #include "lvo/lift.hpp"
 #include "lvo/sdk/eigen.hpp"
 #include "lvo/pipeline/deskew.hpp"
+#include "lvo/pipeline/keyframe_anchor.hpp"
 #include "pipeline/image_frame.hpp"
 
 namespace lvo {
@@ -142,6 +143,19 @@ struct Pipeline::Impl {
   Eigen::Matrix3d R_before_ref = Eigen::Matrix3d::Identity();  // rotation from the reference's frame to that sweep's
   Eigen::Matrix3d R_ref_anchor = Eigen::Matrix3d::Identity();  // this step's rotation (with velocity_ref_anchor)
   std::optional<SweepVelocity> sweep_correction;     // the solver's continuous-time estimate, this step
+  // runner.keyframe_anchoring: a second instance of the output solver (seed: hint, rigid, no
+  // features) registers the last scan against the anchor scan, as both were finally deskewed.
+  std::unique_ptr<host::SolverInstance> anchor_solver;
+  KeyframeAnchor anchor;
+  std::shared_ptr<const LidarScan> anchor_scan;
+  SweepVelocity anchor_applied;  // what anchor_scan was deskewed with
+  struct AnchorScan {  // a scan as the anchor sees it
+    std::shared_ptr<const LidarScan> scan;  // as referenced (deskewed with its own estimate if estimated)
+    SweepVelocity applied;                  // what it was deskewed with
+    bool estimated = false, has_step = false, ok = false, deskewed = false;
+    Eigen::Matrix4d step = Eigen::Matrix4d::Identity();  // its output step from the scan before
+  };
+  std::optional<AnchorScan> anchor_lagged;  // with fixed_lag_smoothing: the last scan, anchored once its step is final
   // runner.fixed_lag_smoothing: the last step as solved, to solve it again once the next is known.
   struct KeptStep {
     std::shared_ptr<const LidarScan> ref_raw, cur_raw;
@@ -173,6 +187,21 @@ struct Pipeline::Impl {
         case NodeKind::Rejector: s.rejector = std::make_unique<host::RejectorInstance>(*n.plugin_info, n.params); break;
         case NodeKind::Solver: s.solver = std::make_unique<host::SolverInstance>(*n.plugin_info, n.params); break;
       }
+    }
+    if (c.runner.keyframe_anchoring) {
+      const NodeConfig& out = c.node(c.output_node);
+      host::ParamValues p = out.params;  // load_pipeline_config checked that it has these
+      p.set_string("seed", "hint");
+      p.set_bool("continuous_time", false);  // both scans are deskewed with their own estimates
+      p.set_double("feature_weight", 0.0);
+      anchor_solver = std::make_unique<host::SolverInstance>(*out.plugin_info, p);
+      KeyframeAnchorOptions o;
+      o.every_scans = c.runner.anchor_every_scans;
+      o.rotation_gain = c.runner.anchor_rotation_gain;
+      o.translation_gain = c.runner.anchor_translation_gain;
+      o.max_translation_m = c.runner.keyframe_max_translation_m;
+      o.max_rotation_deg = c.runner.keyframe_max_rotation_deg;
+      anchor = KeyframeAnchor(o);
     }
   }
 
@@ -573,6 +602,94 @@ struct Pipeline::Impl {
     r.T_prev_cur_previous_smoothed = again.T_prev_cur;
   }
 
+  /// runner.keyframe_anchoring, once the step is solved and scan_last is this scan as it will be
+  /// referenced. Without smoothing this scan's step is final: it gets its share of the pending
+  /// correction now. With fixed_lag_smoothing the LAST scan's step is final now (revised or not):
+  /// that one is anchored and handed back corrected as the revision, and this scan waits.
+  void anchor_step(StepResult& r) {
+    AnchorScan now{scan_last, velocity_last_applied, velocity_last_estimated, r.has_step, r.ok, r.deskewed, r.T_prev_cur};
+    if (!config.runner.fixed_lag_smoothing) {
+      anchor_scan_step(now, r);
+      r.T_prev_cur = now.step;
+      return;
+    }
+    if (anchor_lagged) {
+      AnchorScan& last = *anchor_lagged;
+      if (r.T_prev_cur_previous_smoothed) last.step = *r.T_prev_cur_previous_smoothed;
+      anchor_scan_step(last, r);
+      if (last.has_step && last.ok) r.T_prev_cur_previous_smoothed = last.step;
+    }
+    anchor_lagged = std::move(now);
+  }
+
+  /// One scan through the anchor: its output step corrected, the registration when due, and
+  /// the scan as the next anchor when it is far enough from this one.
+  void anchor_scan_step(AnchorScan& a, StepResult& r) {
+    if (a.has_step && a.ok && anchor.has_anchor()) {
+      a.step = anchor.correct_step(a.step);
+      if (anchor.registration_due()) register_against_anchor(a, r);
+      if (!anchor.wants_new_anchor()) return;
+    } else if (a.has_step && !a.ok) {
+      anchor.reset();  // a fallback step is a prediction: the chain to the anchor is broken
+    }
+    // Only a scan undistorted with its own sweep velocity (or an input that is not deskewed) is
+    // an anchor: the first scan still carries the motion of its sweep (up to a degree on the
+    // hand-held walk), and every registration against it would too.
+    if (config.runner.deskew && !a.estimated) {
+      anchor.reset();
+      return;
+    }
+    anchor_scan = a.scan;
+    anchor_applied = a.applied;
+    anchor.set_anchor();
+  }
+
+  void register_against_anchor(const AnchorScan& a, StepResult& r) {
+    const auto t0 = Clock::now();
+    const lvo_scan_view view_anchor = make_scan_view(*anchor_scan), view_cur = make_scan_view(*a.scan);
+    lvo_motion_hint hint{};
+    hint.struct_size = sizeof(lvo_motion_hint);
+    hint.has_prediction = 1;
+    sdk::to_array(anchor.T_anchor_cur(), hint.T_prev_cur);
+    lvo_solve_input input{};
+    input.struct_size = sizeof(lvo_solve_input);
+    input.scan_prev = &view_anchor;
+    input.scan_cur = &view_cur;
+    input.hint = &hint;
+    // No correspondences, but the deskew velocities: a dense solver finds the pixel each point of
+    // the deskewed anchor was measured in through them (the solver is rigid: continuous_time false).
+    static const double kNoFiringTimes[1] = {0.0};
+    if (a.deskewed) {
+      input.time_cur_s = kNoFiringTimes;
+      for (int k = 0; k < 3; ++k) {
+        input.deskew_velocity_prev[k] = anchor_applied.angular_rad_per_s[k];
+        input.deskew_velocity_prev[3 + k] = anchor_applied.linear_m_per_s[k];
+        input.deskew_change_prev[k] = anchor_applied.angular_change_rad_per_s2[k];
+        input.deskew_change_prev[3 + k] = anchor_applied.linear_change_m_per_s2[k];
+        input.deskew_velocity_cur[k] = a.applied.angular_rad_per_s[k];
+        input.deskew_velocity_cur[3 + k] = a.applied.linear_m_per_s[k];
+        input.deskew_change_cur[k] = a.applied.angular_change_rad_per_s2[k];
+        input.deskew_change_cur[3 + k] = a.applied.linear_change_m_per_s2[k];
+      }
+    }
+    lvo_pose_out pose{};
+    pose.struct_size = sizeof(lvo_pose_out);
+    try {
+      anchor_solver->solve(input, pose);
+      const Eigen::Matrix4d T = sdk::to_matrix(pose.T_prev_cur);
+      const Eigen::Matrix4d D = anchor.T_anchor_cur().inverse() * T;
+      spdlog::debug("keyframe anchoring: scan {} against {}: {:.4f} m, {:.4f} deg from the chain ({} dense residuals)",
+                    a.scan->scan_index, anchor_scan->scan_index, D.topRightCorner<3, 1>().norm(),
+                    rotation_angle_deg(D.topLeftCorner<3, 3>()), pose.num_used);
+      if (!anchor.add_registration(T))
+        spdlog::debug("keyframe anchoring: the registration against scan {} is too far from the chain; not used",
+                      anchor_scan->scan_index);
+    } catch (const StepFailure& e) {
+      spdlog::debug("keyframe anchoring: no registration against scan {}: {}", anchor_scan->scan_index, e.what());
+    }
+    r.times.solve_ms += ms_since(t0);
+  }
+
   StepResult step(ProjectedScan projected, const std::optional<Eigen::Matrix4d>& prediction) {
     const auto t_start = Clock::now();
     ProjectedScan::Data& in = *projected.data_;
@@ -690,6 +807,7 @@ struct Pipeline::Impl {
     }
     T_ref_last = T_ref_cur;
     r.new_keyframe = last_becomes_reference;
+    if (anchor_solver) anchor_step(r);
     in.scan.reset();
     // Projection ran earlier (maybe on another thread): its time is added, not the gap between.
     r.times.total_ms = in.project_ms + in.prepare_ms + ms_since(t_start);
@@ -742,6 +860,10 @@ void Pipeline::reset() {
   impl_->velocity_last_applied = impl_->velocity_ref_applied = SweepVelocity{};
   impl_->velocity_ref_anchor.reset();
   impl_->kept_step.reset();
+  impl_->anchor.reset();
+  impl_->anchor_scan.reset();
+  impl_->anchor_applied = SweepVelocity{};
+  impl_->anchor_lagged.reset();
   impl_->spare_step = Impl::KeptStep{};
   for (NodeState& s : impl_->nodes) {
     s.frame_prev.invalidate();  // keeps the pixel buffers for the next sequence
@@ -752,6 +874,7 @@ void Pipeline::reset() {
                                     static_cast<host::PluginInstance*>(s.solver.get())})
       if (p) p->reset();
   }
+  if (impl_->anchor_solver) impl_->anchor_solver->reset();
 }
 
 }  // namespace lvo

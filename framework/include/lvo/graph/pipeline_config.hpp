@@ -43,6 +43,10 @@ struct RunnerConfig {
   double keyframe_max_translation_m = 1.0;  ///< a new keyframe once the scan is this far from the last
   double keyframe_max_rotation_deg = 10.0;  ///< ... or has rotated this much from it
   int keyframe_min_inliers = 100;       ///< ... or had fewer inliers than this against it
+  bool keyframe_anchoring = false;      ///< scan-to-scan steps pulled towards registrations against a keyframe
+  int anchor_every_scans = 4;           ///< with keyframe_anchoring: scans between registrations
+  double anchor_rotation_gain = 0.35;     ///< ... fraction of the rotation difference removed per registration
+  double anchor_translation_gain = 0.1;   ///< ... and of the translation difference
 };
 
 struct PipelineConfig {
