@@ -69,7 +69,7 @@ done
 
 gen=$work/configs  # the temporary variants, rebuilt from the shipped configs on every run
 rm -rf "$gen" && mkdir -p "$gen"
-variant() {  # NAME SOURCE [deskew] [keyframes] [p2plane] [smoothing]: SOURCE with those capabilities switched on
+variant() {  # NAME SOURCE [deskew] [keyframes] [p2plane] [smoothing] [noanchoring]: SOURCE with those capabilities switched on (off)
   local name=$1 src=$2 f=$gen/$1.yaml
   shift 2
   cp "$src" "$f"
@@ -83,6 +83,7 @@ variant() {  # NAME SOURCE [deskew] [keyframes] [p2plane] [smoothing]: SOURCE wi
       smoothing)
         sed -i -E "/^  fixed_lag_smoothing:/d" "$f"
         sed -i "/^runner:/a\\  fixed_lag_smoothing: true" "$f" ;;
+      noanchoring) sed -i -E "s/^  keyframe_anchoring: true/  keyframe_anchoring: false/" "$f" ;;
       *) echo "unknown capability $cap" >&2; exit 2 ;;
     esac
   done
@@ -109,7 +110,7 @@ if [[ $skip != *grid* ]]; then
   for cfg in configs/{orb,brisk,klt}_{intensity,ambient,range}.yaml; do
     [ -f "$cfg" ] && grid+=("$(variant "$(basename "$cfg" .yaml)+deskew" "$cfg" deskew)")
   done
-  grid+=("$(variant default+smoothing configs/default.yaml smoothing)")
+  grid+=("$(variant default-anchoring configs/default.yaml noanchoring)" "$(variant default+smoothing configs/default.yaml smoothing)")
   compare "$work/grid" "$walk" "${grid[@]}"
   sections+=("grid|$work/grid|$walk")
 fi
@@ -123,7 +124,8 @@ if [[ $skip != *ablation* ]]; then
   abl+=("$(variant klt_ambient+deskew+keyframes "$base" deskew keyframes)"
         "$(variant klt_ambient+deskew+keyframes+p2plane "$base" deskew keyframes p2plane)")
   [ -f configs/combined.yaml ] && abl+=(configs/combined.yaml "$(variant combined+p2plane configs/combined.yaml p2plane)")
-  abl+=(configs/default.yaml "$(variant default+smoothing configs/default.yaml smoothing)")
+  abl+=(configs/default.yaml "$(variant default-anchoring configs/default.yaml noanchoring)"
+        "$(variant default+smoothing configs/default.yaml smoothing)")
   compare "$work/ablation" "$loop" "${abl[@]}"
   sections+=("ablation|$work/ablation|$loop")
 fi
@@ -131,7 +133,7 @@ degenerate_section() {  # table scene trajectory scans: geometry alone vs the fe
   local input configs=() c
   input=$(simulate "$2" "$3" "$4")
   for c in geometry_only klt_ambient klt_ambient_p2plane combined default; do [ -f "configs/$c.yaml" ] && configs+=("configs/$c.yaml"); done
-  configs+=("$(variant default+smoothing configs/default.yaml smoothing)")
+  configs+=("$(variant default-anchoring configs/default.yaml noanchoring)" "$(variant default+smoothing configs/default.yaml smoothing)")
   compare "$work/$1" "$input" "${configs[@]}"
   sections+=("$1|$work/$1|$input")
 }
@@ -207,7 +209,7 @@ def features(label):  # what the config switches on, read from the copy that ran
     fr = re.findall(r"plugin:\s*(\w+)", text)
     solver = "p2plane" if "p2plane" in fr else "umeyama"
     runner = text[text.find("\nrunner:"):] if "\nrunner:" in text else ""
-    on = [k.replace("fixed_lag_", "") for k in ("deskew", "keyframes", "fixed_lag_smoothing")
+    on = [k.replace("fixed_lag_", "").replace("keyframe_", "") for k in ("deskew", "keyframes", "keyframe_anchoring", "fixed_lag_smoothing")
           if re.search(rf"^\s+{k}:\s*true", runner, re.M)]
     p = re.search(r"pose:\s*\n(?:\s+.*\n)*?\s+params:\s*(\{[^}]*\})", text)
     extra = f" {p.group(1)}" if p and solver == "p2plane" else ""
