@@ -58,7 +58,7 @@ runner:
   min_inliers: 10
   # Every 4 scans also register the scan against a keyframe 1 m apart at most (dense, rigid) and
   # pull the chain towards it (rotation 0.35, translation 0.1 per registration): drift over
-  # 10..80 m walk / corridor loop / loop 0.43 -> 0.36 %, 0.245 -> 0.18 %, 0.25 -> 0.15 % and
+  # 10..80 m walk / corridor loop / loop 0.43 -> 0.35 %, 0.245 -> 0.18 %, 0.25 -> 0.15 % and
   # 0.023 -> 0.015, 0.0125 -> 0.0088, 0.016 -> 0.0066 deg/m; per step +0.1 mm (docs/ACCURACY.md
   # problem 14).
   keyframe_anchoring: true

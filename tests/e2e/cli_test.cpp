@@ -118,7 +118,11 @@ TEST(Cli, TwoThreadsWriteTheSameTrajectoryAsOne) {
   std::vector<std::string> configs = {config("orb_ambient.yaml"), config("default.yaml"), config("brisk_ambient.yaml")};
   for (const char* name : {"orb_ambient.yaml", "default.yaml"}) {  // the same with keyframes
     const fs::path keyframed = dir.path() / (std::string("keyframes_") + name);
-    std::ofstream(keyframed) << lvo::test::read_text(config(name)) << "\n  keyframes: true\n";
+    // (keyframes and default.yaml's keyframe anchoring do not combine: anchoring off)
+    std::string yaml = lvo::test::read_text(config(name));
+    const std::string anchoring = "keyframe_anchoring: true";
+    if (const auto at = yaml.find(anchoring); at != std::string::npos) yaml.replace(at, anchoring.size(), "keyframe_anchoring: false");
+    std::ofstream(keyframed) << yaml << "\n  keyframes: true\n";
     configs.push_back(keyframed.string());
   }
   // ... and with fixed-lag smoothing (poses written one scan late, the previous one revised).

@@ -632,10 +632,10 @@ struct Pipeline::Impl {
     } else if (a.has_step && !a.ok) {
       anchor.reset();  // a fallback step is a prediction: the chain to the anchor is broken
     }
-    // Only a scan undistorted with its own sweep velocity (or an input that is not deskewed) is
-    // an anchor: the first scan still carries the motion of its sweep (up to a degree on the
-    // hand-held walk), and every registration against it would too.
-    if (config.runner.deskew && !a.estimated) {
+    // Only a scan undistorted with its own sweep velocity (or one that cannot be deskewed: no
+    // column timestamps) is an anchor: the first scan still carries the motion of its sweep (up
+    // to a degree on the hand-held walk), and every registration against it would too.
+    if (config.runner.deskew && can_deskew(*a.scan) && !a.estimated) {
       anchor.reset();
       return;
     }
