@@ -334,3 +334,39 @@ TEST(FixedLagSmoothing, LowersTheDefaultPerStepRotationError) {
 }
 
 }  // namespace
+
+namespace {
+
+// runner.keyframe_anchoring (on in default.yaml: the scan-to-scan steps pulled towards
+// registrations against a keyframe every 4 scans) must cut the rotational drift of the scan-to-scan
+// chain without costing per-step accuracy. On a 150-scan walk (18.9 m: drift over 10..20 m
+// segments). Measured (2026-12-14 02:55 UTC, 8685124): drift 0.0281 -> 0.0156 deg/m, 0.456 ->
+// 0.409 %, per step 5.09 -> 5.19 mm; asserted: at least 25 % less rotational drift, drift in %
+// not higher by more than 10 %, per-step translation at most 10 % higher.
+constexpr int kAnchoringWalkScans = 150;
+TEST(KeyframeAnchoring, LowersTheRotationalDriftOfTheScanToScanChain) {
+  const fs::path seq = sequence("urban", "walk", kAnchoringWalkScans);
+  lvo::test::TempDir dir("lvo_anchoring");
+  std::ifstream in(lvo::test::source_dir() / "configs" / "default.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string on = "keyframe_anchoring: true";
+  const auto at = yaml.find(on);
+  ASSERT_NE(at, std::string::npos) << "configs/default.yaml should set runner.keyframe_anchoring: true";
+  yaml.replace(at, on.size(), "keyframe_anchoring: false");
+  const fs::path chain_only = dir.path() / "default_without_anchoring.yaml";
+  std::ofstream(chain_only) << yaml;
+  const RunResult anchored = run_config(lvo::test::source_dir() / "configs" / "default.yaml", seq);
+  const RunResult chained = run_config(chain_only, seq);
+  ASSERT_TRUE(anchored.ok && chained.ok);
+  std::printf("150-scan walk: drift %.3f %% / %.4f deg/m, %.2f mm per step with anchoring; %.3f %% / %.4f deg/m, "
+              "%.2f mm without\n",
+              anchored.e.drift.t_pct, anchored.e.drift.r_deg_per_m, 1e3 * anchored.e.step.t_rmse_m, chained.e.drift.t_pct,
+              chained.e.drift.r_deg_per_m, 1e3 * chained.e.step.t_rmse_m);
+  EXPECT_LT(anchored.e.drift.r_deg_per_m, 0.75 * chained.e.drift.r_deg_per_m);
+  EXPECT_LT(anchored.e.drift.t_pct, 1.1 * chained.e.drift.t_pct);
+  EXPECT_LT(anchored.e.step.t_rmse_m, 1.1 * chained.e.step.t_rmse_m);
+}
+
+}  // namespace
