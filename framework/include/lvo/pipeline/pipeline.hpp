@@ -38,7 +38,8 @@ struct StepResult {
   uint64_t keyframe_index = 0;  ///< scan_index of the reference this scan was matched against
   bool new_keyframe = false;    ///< this scan is the reference of the next step
   /// runner.fixed_lag_smoothing: the PREVIOUS step (the scan before the last -> the last) solved
-  /// again now that this step's motion is known; replaces the one returned a scan ago.
+  /// again now that this step's motion is known (with keyframe anchoring, and its correction);
+  /// replaces the one returned a scan ago.
   std::optional<Eigen::Matrix4d> T_prev_cur_previous_smoothed;
   StageTimes times;  ///< includes the smoothing pass
 };
