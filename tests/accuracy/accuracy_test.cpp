@@ -12,7 +12,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -283,10 +282,7 @@ TEST(FirstStep, DefaultFirstStepIsAsGoodAsTheOthers) {
 // 0.111 deg, but the corridor loop drifts more: docs/ACCURACY.md.)
 /// configs/default.yaml with `line` added to its runner section, written into `dir`.
 fs::path default_with_runner_line(const lvo::test::TempDir& dir, const std::string& line) {
-  std::ifstream in(lvo::test::source_dir() / "configs" / "default.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
+  std::string yaml = lvo::test::read_text((lvo::test::source_dir() / "configs" / "default.yaml").string());
   const std::string key = "  deskew: true";
   const auto at = yaml.find(key);
   EXPECT_NE(at, std::string::npos) << "configs/default.yaml should set runner.deskew: true";
@@ -347,10 +343,7 @@ constexpr int kAnchoringWalkScans = 150;
 TEST(KeyframeAnchoring, LowersTheRotationalDriftOfTheScanToScanChain) {
   const fs::path seq = sequence("urban", "walk", kAnchoringWalkScans);
   lvo::test::TempDir dir("lvo_anchoring");
-  std::ifstream in(lvo::test::source_dir() / "configs" / "default.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
+  std::string yaml = lvo::test::read_text((lvo::test::source_dir() / "configs" / "default.yaml").string());
   const std::string on = "keyframe_anchoring: true";
   const auto at = yaml.find(on);
   ASSERT_NE(at, std::string::npos) << "configs/default.yaml should set runner.keyframe_anchoring: true";
