@@ -147,14 +147,13 @@ struct Pipeline::Impl {
   // features) registers the last scan against the anchor scan, as both were finally deskewed.
   std::unique_ptr<host::SolverInstance> anchor_solver;
   KeyframeAnchor anchor;
-  std::shared_ptr<const LidarScan> anchor_scan;
-  SweepVelocity anchor_applied;  // what anchor_scan was deskewed with
   struct AnchorScan {  // a scan as the anchor sees it
     std::shared_ptr<const LidarScan> scan;  // as referenced (deskewed with its own estimate if estimated)
     SweepVelocity applied;                  // what it was deskewed with
     bool estimated = false, has_step = false, ok = false, deskewed = false;
     Eigen::Matrix4d step = Eigen::Matrix4d::Identity();  // its output step from the scan before
   };
+  AnchorScan anchor_ref;  // the anchor itself (scan and deskew velocity)
   std::optional<AnchorScan> anchor_lagged;  // with fixed_lag_smoothing: the last scan, anchored once its step is final
   // runner.fixed_lag_smoothing: the last step as solved, to solve it again once the next is known.
   struct KeptStep {
@@ -639,14 +638,13 @@ struct Pipeline::Impl {
       anchor.reset();
       return;
     }
-    anchor_scan = a.scan;
-    anchor_applied = a.applied;
+    anchor_ref = a;
     anchor.set_anchor();
   }
 
   void register_against_anchor(const AnchorScan& a, StepResult& r) {
     const auto t0 = Clock::now();
-    const lvo_scan_view view_anchor = make_scan_view(*anchor_scan), view_cur = make_scan_view(*a.scan);
+    const lvo_scan_view view_anchor = make_scan_view(*anchor_ref.scan), view_cur = make_scan_view(*a.scan);
     lvo_motion_hint hint{};
     hint.struct_size = sizeof(lvo_motion_hint);
     hint.has_prediction = 1;
@@ -662,10 +660,10 @@ struct Pipeline::Impl {
     if (a.deskewed) {
       input.time_cur_s = kNoFiringTimes;
       for (int k = 0; k < 3; ++k) {
-        input.deskew_velocity_prev[k] = anchor_applied.angular_rad_per_s[k];
-        input.deskew_velocity_prev[3 + k] = anchor_applied.linear_m_per_s[k];
-        input.deskew_change_prev[k] = anchor_applied.angular_change_rad_per_s2[k];
-        input.deskew_change_prev[3 + k] = anchor_applied.linear_change_m_per_s2[k];
+        input.deskew_velocity_prev[k] = anchor_ref.applied.angular_rad_per_s[k];
+        input.deskew_velocity_prev[3 + k] = anchor_ref.applied.linear_m_per_s[k];
+        input.deskew_change_prev[k] = anchor_ref.applied.angular_change_rad_per_s2[k];
+        input.deskew_change_prev[3 + k] = anchor_ref.applied.linear_change_m_per_s2[k];
         input.deskew_velocity_cur[k] = a.applied.angular_rad_per_s[k];
         input.deskew_velocity_cur[3 + k] = a.applied.linear_m_per_s[k];
         input.deskew_change_cur[k] = a.applied.angular_change_rad_per_s2[k];
@@ -679,13 +677,13 @@ struct Pipeline::Impl {
       const Eigen::Matrix4d T = sdk::to_matrix(pose.T_prev_cur);
       const Eigen::Matrix4d D = anchor.T_anchor_cur().inverse() * T;
       spdlog::debug("keyframe anchoring: scan {} against {}: {:.4f} m, {:.4f} deg from the chain ({} dense residuals)",
-                    a.scan->scan_index, anchor_scan->scan_index, D.topRightCorner<3, 1>().norm(),
+                    a.scan->scan_index, anchor_ref.scan->scan_index, D.topRightCorner<3, 1>().norm(),
                     rotation_angle_deg(D.topLeftCorner<3, 3>()), pose.num_used);
       if (!anchor.add_registration(T))
         spdlog::debug("keyframe anchoring: the registration against scan {} is too far from the chain; not used",
-                      anchor_scan->scan_index);
+                      anchor_ref.scan->scan_index);
     } catch (const StepFailure& e) {
-      spdlog::debug("keyframe anchoring: no registration against scan {}: {}", anchor_scan->scan_index, e.what());
+      spdlog::debug("keyframe anchoring: no registration against scan {}: {}", anchor_ref.scan->scan_index, e.what());
     }
     r.times.solve_ms += ms_since(t0);
   }
@@ -861,8 +859,7 @@ void Pipeline::reset() {
   impl_->velocity_ref_anchor.reset();
   impl_->kept_step.reset();
   impl_->anchor.reset();
-  impl_->anchor_scan.reset();
-  impl_->anchor_applied = SweepVelocity{};
+  impl_->anchor_ref = Impl::AnchorScan{};
   impl_->anchor_lagged.reset();
   impl_->spare_step = Impl::KeptStep{};
   for (NodeState& s : impl_->nodes) {
