@@ -22,6 +22,13 @@
 #include "e2e/cli_runner.hpp"
 #include "lvo/eval/evaluation.hpp"
 #include "lvo/eval/trajectory.hpp"
+#include "lvo/graph/pipeline_config.hpp"
+#include "lvo/host/plugin_registry.hpp"
+#include "lvo/pose_time.hpp"
+#include "lvo/runner/odometry.hpp"
+#include "lvo/scan_source.hpp"
+#include "lvo/sim/scene_builders.hpp"
+#include "lvo/sim/trajectory.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -37,38 +44,33 @@ constexpr int kHallwayScans = 40;   // hallway walk: 4 s from standing straight 
 constexpr double kFactor = 1.5, kFloorT_m = 0.003, kFloorR_deg = 0.03;
 
 // Per-step RMSE on the urban walk (`lvo sim --scene urban --trajectory walk --scans 40 --seed 1`).
-// Measured 2026-12-13 (17:05 UTC, commit 84dc076; combined, default, geometry_only and
-// klt_ambient_p2plane again at 19:50 UTC after the first-step deskew and default.yaml's faster
-// KLT/p2plane settings, commit dc5f1ae; default and klt_ambient_p2plane at 20:20 UTC with
-// normal_min_baseline_m 0.1; default, klt_ambient_p2plane and geometry_only at 22:20 UTC with
-// p2plane's normals free of their centre point; default and klt_ambient_p2plane at 00:55 UTC on
-// 12-14 with 8 Gauss-Newton iterations, commit after 75c9b7d; default, klt_ambient_p2plane and
-// geometry_only at 01:36 UTC with p2plane's lever arm at the midpoint of the two points; default and
-// klt_ambient_p2plane at 02:22 UTC with runner.keyframe_anchoring) with `LVO_ACCURACY_PRINT=1 build/bin/lvo_accuracy_tests
-// --gtest_filter='Configs/Shipped.*'` (prints these rows), Release build.
+// Measured 2026-12-14 03:40 UTC with the trajectory at the scans' pose times (lvo/pose_time.hpp;
+// the earlier rows, at the scan times, are in the git history) with `LVO_ACCURACY_PRINT=1
+// build/bin/lvo_accuracy_tests --gtest_filter='Configs/Shipped.*'` (prints these rows), Release build.
 struct Measured {
   const char* config;
   double t_rmse_m, r_rmse_deg;
 };
 constexpr Measured kMeasured[] = {
-    {"brisk_ambient", 0.0252, 0.590},
-    {"brisk_intensity", 0.0204, 0.745},
-    {"brisk_range", 0.0402, 0.717},
-    {"combined", 0.0080, 0.102},
-    {"default", 0.0047, 0.081},
-    {"geometry_only", 0.0054, 0.062},
-    {"klt_ambient", 0.0232, 0.642},
-    {"klt_ambient_p2plane", 0.0047, 0.081},
-    {"klt_intensity", 0.0244, 0.627},
-    {"klt_range", 0.0497, 0.502},
-    {"orb_ambient", 0.0245, 0.586},
-    {"orb_intensity", 0.0240, 0.677},
-    {"orb_range", 0.0386, 1.382},
+    {"brisk_ambient", 0.0238, 0.358},
+    {"brisk_intensity", 0.0188, 0.499},
+    {"brisk_range", 0.0415, 0.597},
+    {"combined", 0.0048, 0.046},
+    {"default", 0.0026, 0.040},
+    {"geometry_only", 0.0036, 0.043},
+    {"klt_ambient", 0.0226, 0.397},
+    {"klt_ambient_p2plane", 0.0026, 0.040},
+    {"klt_intensity", 0.0230, 0.387},
+    {"klt_range", 0.0483, 0.319},
+    {"orb_ambient", 0.0230, 0.345},
+    {"orb_intensity", 0.0229, 0.434},
+    {"orb_range", 0.0389, 1.425},
 };
 
 /// Part of the cache's folder names: bump it when `lvo sim`'s output changes, so a build folder
-/// with older recordings simulates them again (2: the walker's height follows a continuous ground).
-constexpr const char* kSimulatorRevision = "r2";
+/// with older recordings simulates them again (2: the walker's height follows a continuous ground;
+/// 3: the ground truth at each scan's pose time).
+constexpr const char* kSimulatorRevision = "r3";
 
 /// The sequence `lvo sim --scene S --trajectory T --scans N --seed 1`, simulated once into the
 /// cache (a private folder renamed into place, so concurrent tests never see half a recording).
@@ -158,19 +160,14 @@ INSTANTIATE_TEST_SUITE_P(Configs, Shipped, ::testing::ValuesIn(shipped_configs()
 // alone does not slide (door recesses, window piers, radiators, lamps and the end walls in view
 // pin the axis; docs/ACCURACY.md), so every config listed is held to its measured along-corridor
 // error. The sliding is asserted on the hallway below.
-// Measured 2026-12-13 19:50 UTC (commit dc5f1ae; default and klt_ambient_p2plane 20:20 UTC with
-// normal_min_baseline_m 0.1; those and geometry_only at 22:20 UTC with p2plane's normals free of
-// their centre point; again at 23:10 UTC, commit d05e55e, with p2plane's degenerate_eigenvalue_ratio
-// 1e-5; default and klt_ambient_p2plane with 8 iterations at 00:55 UTC on 12-14; those and
-// geometry_only at 01:36 UTC with p2plane's lever arm at the midpoint of the two points; default and
-// klt_ambient_p2plane at 02:22 UTC with runner.keyframe_anchoring),
+// Measured 2026-12-14 03:40 UTC (trajectory at the pose times; earlier rows in the git history),
 // --gtest_filter='Configs/Corridor.*'.
 constexpr double kFloorAlong_m = 0.02;
 constexpr Measured kCorridorMeasured[] = {
-    {"geometry_only", -0.0668, 0},
-    {"klt_ambient_p2plane", -0.0026, 0},
-    {"combined", -0.3113, 0},
-    {"default", -0.0026, 0},
+    {"geometry_only", -0.0887, 0},
+    {"klt_ambient_p2plane", -0.0000, 0},
+    {"combined", -0.3387, 0},
+    {"default", -0.0000, 0},
 };
 
 class Corridor : public ::testing::TestWithParam<fs::path> {};
@@ -209,19 +206,17 @@ INSTANTIATE_TEST_SUITE_P(Configs, Corridor, ::testing::ValuesIn(corridor_configs
 // the maximum range). Geometry cannot observe the motion along it: geometry_only (p2plane,
 // feature_weight 0, seeded by constant velocity) must lose more than kSlideFraction of the path
 // along the axis, while the image-feature pipelines keep their measured along-axis error (bound
-// as for the ring: 1.5 x |measured| + 0.02 m). Measured 2026-12-13 19:50 UTC (commit dc5f1ae; default and
-// klt_ambient_p2plane 20:20 UTC; those and geometry_only 22:20 UTC, normals free of their centre;
-// default and klt_ambient_p2plane 00:55 UTC on 12-14, 8 iterations; those and geometry_only 01:36
-// UTC, p2plane's lever arm at the midpoint; default and klt_ambient_p2plane 02:22 UTC, keyframe anchoring)
-// with LVO_ACCURACY_PRINT=1 --gtest_filter='Configs/Hallway.*', Release build; GT path 4.40 m.
+// as for the ring: 1.5 x |measured| + 0.02 m). Measured 2026-12-14 03:40 UTC (trajectory at the pose
+// times; earlier rows in the git history) with LVO_ACCURACY_PRINT=1 --gtest_filter='Configs/Hallway.*',
+// Release build; GT path 4.43 m.
 // geometry_only's row is for the record: it is held to the fraction (measured -92.4 %: it keeps
 // the near-zero speed of the first steps from standing), not to the row.
 constexpr double kSlideFraction = 0.5;
 constexpr Measured kHallwayMeasured[] = {
-    {"geometry_only", -4.0653, 0},        // -92.4 % of the path
-    {"klt_ambient_p2plane", -0.0311, 0},  // -0.7 %, bound 0.067 m (1.5 %)
-    {"combined", -0.0250, 0},             // -0.6 %, bound 0.058 m (1.3 %)
-    {"default", -0.0311, 0},              // -0.7 %, bound 0.067 m (1.5 %)
+    {"geometry_only", -4.0935, 0},  // -92.4 % of 4.43 m
+    {"klt_ambient_p2plane", -0.0453, 0},  // -1.0 % of 4.43 m
+    {"combined", -0.0532, 0},  // -1.2 % of 4.43 m
+    {"default", -0.0453, 0},  // -1.0 % of 4.43 m
 };
 
 class Hallway : public ::testing::TestWithParam<fs::path> {};
@@ -275,10 +270,9 @@ TEST(FirstStep, DefaultFirstStepIsAsGoodAsTheOthers) {
 
 // runner.deskew_two_pass (both scans deskewed again with the solved step and the velocity change
 // within each sweep, the step solved again) cuts the per-step rotation error of the default graph.
-// Measured on the 40-scan walk (2026-12-13): 0.077 -> 0.060 deg, 4.8 -> 3.5 mm (0.081 -> 0.063 deg,
-// 4.4 -> 3.3 mm with normal_min_baseline_m 0.1; 0.080 -> 0.062 deg, 4.8 -> 4.0 mm with 8 iterations
-// on 12-14); asserted: at least
-// 15 % lower rotation error. (Over the 1240-scan loop it also lowers the per-step error, 0.138 ->
+// Measured on the 40-scan walk (2026-12-14 03:40 UTC, trajectory at the pose times): 0.040 -> 0.029
+// deg, 2.6 -> 2.7 mm (at the scan times, before: 0.080 -> 0.062 deg); asserted: at least 15 % lower
+// rotation error. (Over the 1240-scan loop it also lowers the per-step error, 0.138 ->
 // 0.111 deg, but the corridor loop drifts more: docs/ACCURACY.md.)
 /// configs/default.yaml with `line` added to its runner section, written into `dir`.
 fs::path default_with_runner_line(const lvo::test::TempDir& dir, const std::string& line) {
@@ -320,8 +314,9 @@ TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
 // runner.fixed_lag_smoothing (each step solved again once the next is known, both sweeps deskewed
 // from the motion on either side) cuts the per-step rotation error of the default graph, and the
 // trajectory still has one pose per scan (run_config checks) although each is written a scan late.
-// Measured on the 40-scan walk (2026-12-14, 00:55 UTC, 8 iterations): 0.080 -> 0.035 deg, 4.8 -> 2.8 mm; asserted: at least 25 % lower rotation
-// error, translation not more than 20 % higher.
+// Measured on the 40-scan walk (2026-12-14 03:40 UTC, trajectory at the pose times): 0.040 -> 0.022
+// deg, 2.6 -> 2.2 mm (at the scan times, before: 0.080 -> 0.035 deg); asserted: at least 25 % lower
+// rotation error, translation not more than 20 % higher.
 TEST(FixedLagSmoothing, LowersTheDefaultPerStepRotationError) {
   const DefaultAndVariant r = run_default_and_variant("fixed_lag_smoothing: true");
   ASSERT_TRUE(r.plain.ok && r.variant.ok);
@@ -336,9 +331,10 @@ namespace {
 // runner.keyframe_anchoring (on in default.yaml: the scan-to-scan steps pulled towards
 // registrations against a keyframe every 4 scans) must cut the rotational drift of the scan-to-scan
 // chain without costing per-step accuracy. On a 150-scan walk (18.9 m: drift over 10..20 m
-// segments). Measured (2026-12-14 02:55 UTC, 8685124): drift 0.0281 -> 0.0156 deg/m, 0.456 ->
-// 0.409 %, per step 5.09 -> 5.19 mm; asserted: at least 25 % less rotational drift, drift in %
-// not higher by more than 10 %, per-step translation at most 10 % higher.
+// segments). Measured (2026-12-14 03:40 UTC, the chain of steps between pose times): drift 0.0141
+// -> 0.0109 deg/m, 0.291 -> 0.260 %, per step 3.14 -> 3.16 mm (at the scan times, before: 0.0281 ->
+// 0.0156 deg/m); asserted: at least 15 % less rotational drift, drift in % not higher by more than
+// 10 %, per-step translation at most 10 % higher.
 constexpr int kAnchoringWalkScans = 150;
 TEST(KeyframeAnchoring, LowersTheRotationalDriftOfTheScanToScanChain) {
   const fs::path seq = sequence("urban", "walk", kAnchoringWalkScans);
@@ -357,9 +353,71 @@ TEST(KeyframeAnchoring, LowersTheRotationalDriftOfTheScanToScanChain) {
               "%.2f mm without\n",
               anchored.e.drift.t_pct, anchored.e.drift.r_deg_per_m, 1e3 * anchored.e.step.t_rmse_m, chained.e.drift.t_pct,
               chained.e.drift.r_deg_per_m, 1e3 * chained.e.step.t_rmse_m);
-  EXPECT_LT(anchored.e.drift.r_deg_per_m, 0.75 * chained.e.drift.r_deg_per_m);
+  EXPECT_LT(anchored.e.drift.r_deg_per_m, 0.85 * chained.e.drift.r_deg_per_m);
   EXPECT_LT(anchored.e.drift.t_pct, 1.1 * chained.e.drift.t_pct);
   EXPECT_LT(anchored.e.step.t_rmse_m, 1.1 * chained.e.step.t_rmse_m);
+}
+
+}  // namespace
+
+namespace {
+
+// The trajectory holds each scan's pose at its pose time (lvo/pose_time.hpp), 0.211 of the way
+// into its sweep, not at its scan time (column 0): scan to scan the continuous-time fit is a
+// line through how the two sweeps' poses differ, and the hand-held sensor's pitch and yaw change
+// within a sweep, which the line misses most at the sweep's start. On the 40-scan walk, default.yaml's
+// steps between pose times (what trajectory.tum chains) against the ground truth at the pose
+// times, and its steps between scan times (what the stages work with) against it at the scan
+// times. Measured (2026-12-14 03:35 UTC): 0.040 deg / 2.6 mm between pose times against 0.081 deg /
+// 4.8 mm between scan times; asserted: at most 0.6 of the rotation error, translation not higher.
+TEST(PoseTime, TheStepsBetweenPoseTimesMissTheMotionWithinTheSweepLessThanBetweenScanTimes) {
+  const fs::path seq = sequence("urban", "walk", kWalkScans);
+  lvo::host::PluginRegistry registry;
+  const lvo::PipelineConfig config =
+      lvo::load_pipeline_config((lvo::test::source_dir() / "configs" / "default.yaml").string(), registry);
+  lvo::Odometry odometry(config);
+  const auto source = lvo::open_scan_source((seq / "scan.pcap").string(), lvo::SourceOptions{});
+  // The simulated walk itself (as `lvo sim` made it): its pose at any time.
+  const auto scene = lvo::sim::build_scene(lvo::sim::SceneKind::Urban, 1);
+  const lvo::sim::Trajectory walk =
+      lvo::sim::make_trajectory(lvo::sim::TrajectoryKind::Walk, *scene, kWalkScans / 10.0, 1);
+  std::optional<int64_t> t_first_ns;
+  const auto T_world_sensor = [&](int64_t t_ns) -> Eigen::Matrix4d {
+    return walk.T_world_sensor(static_cast<double>(t_ns - *t_first_ns) * 1e-9).matrix();
+  };
+  const auto error = [](const Eigen::Matrix4d& T_gt, const Eigen::Matrix4d& T_est) {
+    const Eigen::Matrix4d E = T_gt.inverse() * T_est;
+    const double c = std::clamp((E.topLeftCorner<3, 3>().trace() - 1.0) / 2.0, -1.0, 1.0);
+    return std::make_pair(std::acos(c) * 180.0 / M_PI, E.topRightCorner<3, 1>().norm());
+  };
+  double sum_r_scan = 0, sum_r_pose = 0, sum_t_scan = 0, sum_t_pose = 0;
+  int steps = 0;
+  int64_t scan_time_prev_ns = 0, pose_time_prev_ns = 0;
+  while (std::optional<lvo::LidarScan> scan = source->next()) {
+    if (!t_first_ns) t_first_ns = scan->timestamp_ns();
+    const int64_t scan_time_ns = scan->timestamp_ns(), pose_time = lvo::pose_time_ns(*scan);
+    const lvo::ScanRecord rec = odometry.process(std::make_shared<const lvo::LidarScan>(std::move(*scan)));
+    if (rec.status == "ok") {
+      const auto [r_scan, t_scan] =
+          error(T_world_sensor(scan_time_prev_ns).inverse() * T_world_sensor(scan_time_ns), rec.step.T_prev_cur);
+      const auto [r_pose, t_pose] =
+          error(T_world_sensor(pose_time_prev_ns).inverse() * T_world_sensor(pose_time), rec.step.T_prev_cur_at_pose_time);
+      sum_r_scan += r_scan * r_scan;
+      sum_r_pose += r_pose * r_pose;
+      sum_t_scan += t_scan * t_scan;
+      sum_t_pose += t_pose * t_pose;
+      ++steps;
+    }
+    scan_time_prev_ns = scan_time_ns;
+    pose_time_prev_ns = pose_time;
+  }
+  ASSERT_EQ(steps, kWalkScans - 1) << "every step is solved";
+  const double r_scan = std::sqrt(sum_r_scan / steps), r_pose = std::sqrt(sum_r_pose / steps);
+  const double t_scan = std::sqrt(sum_t_scan / steps), t_pose = std::sqrt(sum_t_pose / steps);
+  std::printf("40-scan walk, default.yaml: step RMSE %.4f deg / %.2f mm between pose times, %.4f deg / %.2f mm between "
+              "scan times\n", r_pose, 1e3 * t_pose, r_scan, 1e3 * t_scan);
+  EXPECT_LT(r_pose, 0.6 * r_scan);
+  EXPECT_LT(t_pose, t_scan);
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
 // Ground-truth convention: gt.tum/gt.kitti hold the pose of os_sensor in the first scan's frame,
-// stamped with each scan's column-0 time, exactly as `lvo run` writes trajectory.tum.
+// at and stamped with each scan's pose time (lvo/pose_time.hpp), exactly as `lvo run` writes
+// trajectory.tum.
 #include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "lvo/eval/trajectory.hpp"
+#include "lvo/pose_time.hpp"
 #include "lvo/sim/recording.hpp"
 #include "sim_test_helpers.hpp"
 #include "support/test_data.hpp"
@@ -45,8 +47,9 @@ TEST(SimGroundTruth, PureTranslationHasTheExpectedSpacingInTheFirstScansFrame) {
     EXPECT_NEAR((T.topLeftCorner<3, 3>() - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-8) << "no rotation";
     EXPECT_NEAR((T.topRightCorner<3, 1>() - static_cast<double>(k) * step).norm(), 0.0, 2e-6);
     EXPECT_NEAR((kitti.T_world_body[k] - T).norm(), 0.0, 2e-6) << "KITTI = TUM";
-    EXPECT_NEAR(tum.timestamps_s[k], 100.0 + 0.1 * static_cast<double>(k), 1e-9);
-    EXPECT_NEAR(tum.timestamps_s[k], scans[k].timestamp_ns() * 1e-9, 1e-9) << "the reader's scan time";
+    // 1024 columns 97.656 us apart: the last fires 99.90 ms into the sweep, the pose time 21.11 ms.
+    EXPECT_NEAR(tum.timestamps_s[k], 100.0 + 0.1 * static_cast<double>(k) + kPoseTimeSweepFraction * 0.0999023, 1e-6);
+    EXPECT_NEAR(tum.timestamps_s[k], pose_time_ns(scans[k]) * 1e-9, 1e-9) << "the reader's scan's pose time";
     if (k > 0) {
       const double spacing = (T.topRightCorner<3, 1>() - tum.T_world_body[k - 1].topRightCorner<3, 1>()).norm();
       EXPECT_NEAR(spacing, v_world.norm() * 0.1, 2e-6);
@@ -69,6 +72,34 @@ TEST(SimGroundTruth, RotationIsExpressedInTheFirstScansFrame) {
     EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)), rate * 0.1 * static_cast<double>(k), 1e-7);  // yaw relative to scan 0
     const double moved = tum.T_world_body[k].topRightCorner<3, 1>().norm();
     EXPECT_NEAR(moved, 0.0, 1e-6);
+  }
+}
+
+TEST(SimGroundTruth, ThePoseIsTheOneAtThePoseTimeOrTheColumnZeroOneWithoutSweepMotion) {
+  const auto scene = lvo::sim::test::room_scene({}, 0.4);
+  const double accel_mps2 = 4.0;  // along x from rest: the pose at the pose time is not the one at column 0
+  Trajectory traj;
+  traj.name = "accelerating";
+  traj.T_world_sensor = [accel_mps2](double t_s) {
+    return Eigen::Isometry3d(Eigen::Translation3d(0.5 * accel_mps2 * t_s * t_s, 0.0, 0.0));
+  };
+  const double pose_offset_s = kPoseTimeSweepFraction * 0.0999023;
+  for (const bool motion_during_sweep : {true, false}) {
+    SCOPED_TRACE(motion_during_sweep ? "motion during the sweep" : "no motion during the sweep");
+    SensorModelOptions o;
+    o.motion_during_sweep = motion_during_sweep;
+    const SensorModel model(lvo::sim::test::nominal_sensor(), *scene, traj, o, 3);
+    lvo::test::TempDir dir("lvo_sim_gt");
+    const SimSummary s = write_simulated_recording(model, 4, dir.path().string(), "gt test");
+    const eval::Trajectory tum = eval::read_trajectory(s.files.gt_tum);
+    ASSERT_EQ(tum.size(), 4u);
+    const double t0_s = motion_during_sweep ? pose_offset_s : 0.0;  // when the first pose holds
+    for (std::size_t k = 0; k < 4; ++k) {
+      const double t_s = 0.1 * static_cast<double>(k) + t0_s;
+      const double x_m = 0.5 * accel_mps2 * (t_s * t_s - t0_s * t0_s);
+      EXPECT_NEAR(tum.T_world_body[k](0, 3), x_m, 2e-6) << "scan " << k;
+      EXPECT_NEAR(tum.timestamps_s[k], 100.0 + 0.1 * static_cast<double>(k) + pose_offset_s, 1e-6) << "scan " << k;
+    }
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include "lvo/eval/trajectory.hpp"
 #include "lvo/ouster/metadata_json.hpp"
+#include "lvo/pose_time.hpp"
 #include "lvo/sim/recording.hpp"
 #include "lvo/sim/sensor_metadata.hpp"
 #include "sim_test_helpers.hpp"
@@ -62,13 +63,14 @@ TEST_P(SimRoundTrip, ReaderGivesExactlyTheSimulatedChannelsAndTimestamps) {
     EXPECT_GT(static_cast<double>(returns) / static_cast<double>(frames[k].range_mm.size()), 0.5);
     EXPECT_EQ(frames[k].signal.empty(), !profile_has_signal(GetParam()));
   }
-  // Scan timestamps (column 0, what lvo run stamps poses with) are the GT's timestamps.
+  // The GT is stamped with each scan's pose time as the reader's scan gives it (what lvo run
+  // stamps its poses with).
   const auto scans = lvo::sim::test::read_scans(summary.files.pcap, summary.files.json);
   const eval::Trajectory gt = eval::read_trajectory(summary.files.gt_tum);
   ASSERT_EQ(scans.size(), gt.size());
   for (std::size_t k = 0; k < scans.size(); ++k) {
     EXPECT_EQ(scans[k].timestamp_ns(), static_cast<int64_t>(expected[k].timestamp_ns[0]));
-    EXPECT_NEAR(gt.timestamps_s[k], scans[k].timestamp_ns() * 1e-9, 1e-9);
+    EXPECT_NEAR(gt.timestamps_s[k], pose_time_ns(scans[k]) * 1e-9, 1e-9);
     for (int m = 0; m < scans[k].width; ++m)
       ASSERT_EQ(scans[k].column_timestamp_ns[m], static_cast<int64_t>(expected[k].timestamp_ns[m]));
   }

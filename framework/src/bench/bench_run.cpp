@@ -124,13 +124,13 @@ BenchResult run_bench(const PipelineConfig& config, const BenchOptions& o) {
     ++r.steps;
     samples.add(rec.step.times);
     // runner.fixed_lag_smoothing: the previous step as finally written replaces its first estimate.
-    if (rec.step.T_prev_cur_previous_smoothed && last_error_index && *last_error_index + 1 == rec.scan_index)
-      if (const auto e = step_error(*last_error_index, *rec.step.T_prev_cur_previous_smoothed)) {
+    if (rec.step.T_prev_cur_at_pose_time_previous_smoothed && last_error_index && *last_error_index + 1 == rec.scan_index)
+      if (const auto e = step_error(*last_error_index, *rec.step.T_prev_cur_at_pose_time_previous_smoothed)) {
         rot_err_deg.back() = e->first;
         trans_err_m.back() = e->second;
       }
     last_error_index.reset();
-    if (const auto e = step_error(rec.scan_index, rec.step.T_prev_cur)) {
+    if (const auto e = step_error(rec.scan_index, rec.step.T_prev_cur_at_pose_time)) {  // the GT is at pose times
       rot_err_deg.push_back(e->first);
       trans_err_m.push_back(e->second);
       last_error_index = rec.scan_index;

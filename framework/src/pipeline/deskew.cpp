@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 
+#include "lvo/pose_time.hpp"
+
 namespace lvo {
 
 bool can_deskew(const LidarScan& scan) {
@@ -21,12 +23,27 @@ SweepVelocity velocity_of_step(const Eigen::Matrix4d& T_prev_cur, double dt_s) {
   return v;
 }
 
+Eigen::Matrix4d sweep_pose(const SweepVelocity& velocity, double tau_s, double sweep_s) {
+  const double bend_s2 = 0.5 * tau_s * (tau_s - sweep_s);
+  const Eigen::Vector3d rotvec = velocity.angular_rad_per_s * tau_s + velocity.angular_change_rad_per_s2 * bend_s2;
+  const double angle = rotvec.norm();
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  if (angle > 1e-12) T.topLeftCorner<3, 3>() = Eigen::AngleAxisd(angle, rotvec / angle).toRotationMatrix();
+  T.topRightCorner<3, 1>() = velocity.linear_m_per_s * tau_s + velocity.linear_change_m_per_s2 * bend_s2;
+  return T;
+}
+
+Eigen::Matrix4d T_scan_pose(const LidarScan& scan, const SweepVelocity& velocity) {
+  if (!can_deskew(scan)) return Eigen::Matrix4d::Identity();
+  const int64_t t0_ns = scan.timestamp_ns();
+  const int64_t last_ns = *std::max_element(scan.column_timestamp_ns.begin(), scan.column_timestamp_ns.end());
+  const double tau_s = static_cast<double>(pose_time_ns(scan) - t0_ns) * 1e-9;
+  return sweep_pose(velocity, tau_s, static_cast<double>(last_ns - t0_ns) * 1e-9);
+}
+
 void deskew_scan(const LidarScan& scan, const SweepVelocity& velocity, LidarScan& out) {
   out = scan;  // vector assignment keeps out's capacity: no allocation once warmed up
   if (!can_deskew(scan)) return;
-  const Eigen::Vector3d& omega_rad_per_s = velocity.angular_rad_per_s;
-  const Eigen::Vector3d& velocity_m_per_s = velocity.linear_m_per_s;
-
   // One transform per staggered column (all beams of a column fire together): pose of the
   // sensor at the column's time in the frame of the sensor at the scan time.
   const int W = scan.width, H = scan.height;
@@ -40,14 +57,9 @@ void deskew_scan(const LidarScan& scan, const SweepVelocity& velocity, LidarScan
   const double sweep_s = static_cast<double>(last_ns - t0_ns) * 1e-9;
   for (int m = 0; m < W; ++m) {
     const double tau_s = static_cast<double>(scan.column_timestamp_ns[static_cast<size_t>(m)] - t0_ns) * 1e-9;
-    const double bend_s2 = 0.5 * tau_s * (tau_s - sweep_s);
-    const Eigen::Vector3d rotvec = omega_rad_per_s * tau_s + velocity.angular_change_rad_per_s2 * bend_s2;
-    const double angle = rotvec.norm();
-    const Eigen::Matrix3d R =
-        angle > 1e-12 ? Eigen::AngleAxisd(angle, rotvec / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
-    R_scan_column[static_cast<size_t>(m)] = R.cast<float>();
-    t_scan_column[static_cast<size_t>(m)] =
-        (velocity_m_per_s * tau_s + velocity.linear_change_m_per_s2 * bend_s2).cast<float>();
+    const Eigen::Matrix4d T = sweep_pose(velocity, tau_s, sweep_s);
+    R_scan_column[static_cast<size_t>(m)] = T.topLeftCorner<3, 3>().cast<float>();
+    t_scan_column[static_cast<size_t>(m)] = T.topRightCorner<3, 1>().cast<float>();
   }
   for (int r = 0; r < H; ++r) {
     const int shift = (scan.sensor && r < static_cast<int>(scan.sensor->pixel_shift_by_row.size()))

@@ -104,6 +104,24 @@ void set_velocity_change(SweepVelocity& v, const Eigen::Matrix3d& R_after, const
   v.linear_change_m_per_s2 = (R_after * after.linear_m_per_s - R_before * before.linear_m_per_s) / span_s;
 }
 
+/// The step between two scans' pose times (lvo/pose_time.hpp) from the one between their scan
+/// times: each end moved along the sweep motion the solve assumed for it (the velocity the
+/// reference was deskewed with; the current scan's deskew velocity plus the solver's correction).
+/// Both motions are relative to the same fit, so a wrong level common to both cancels.
+Eigen::Matrix4d step_at_pose_times(const LidarScan& ref, const SweepVelocity& ref_motion, const Eigen::Matrix4d& T_ref_cur,
+                                   const LidarScan& cur, const SweepVelocity& cur_motion) {
+  return T_scan_pose(ref, ref_motion).inverse() * T_ref_cur * T_scan_pose(cur, cur_motion);
+}
+
+/// `applied` plus the solver's continuous-time correction, if it made one.
+SweepVelocity with_correction(SweepVelocity applied, const std::optional<SweepVelocity>& correction) {
+  if (correction) {
+    applied.angular_rad_per_s += correction->angular_rad_per_s;
+    applied.linear_m_per_s += correction->linear_m_per_s;
+  }
+  return applied;
+}
+
 double rotation_angle_deg(const Eigen::Matrix3d& R) {
   const double c = std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0);
   return std::acos(c) * 180.0 / M_PI;
@@ -125,6 +143,7 @@ struct Pipeline::Impl {
   std::shared_ptr<const LidarScan> scan_ref;
   std::shared_ptr<const LidarScan> scan_last;         // the last scan stepped (deskewed if enabled)
   Eigen::Matrix4d T_ref_last = Eigen::Matrix4d::Identity();  // pose of the last scan in the reference frame
+  Eigen::Matrix4d T_ref_last_at_pose_time = Eigen::Matrix4d::Identity();  // the same between their pose times
   bool last_becomes_reference = true;                // decided at the end of each step
   std::vector<std::shared_ptr<LidarScan>> deskew_buffers;  // recycled once nobody else holds them
   // Deskew bookkeeping (deskew.hpp). Scan-to-scan correspondences only see how the two scans'
@@ -151,7 +170,7 @@ struct Pipeline::Impl {
     std::shared_ptr<const LidarScan> scan;  // as referenced (deskewed with its own estimate if estimated)
     SweepVelocity applied;                  // what it was deskewed with
     bool estimated = false, has_step = false, ok = false, deskewed = false;
-    Eigen::Matrix4d step = Eigen::Matrix4d::Identity();  // its output step from the scan before
+    Eigen::Matrix4d step = Eigen::Matrix4d::Identity();  // its output step from the scan before (pose times)
   };
   AnchorScan anchor_ref;  // the anchor itself (scan and deskew velocity)
   std::optional<AnchorScan> anchor_lagged;  // with fixed_lag_smoothing: the last scan, anchored once its step is final
@@ -582,6 +601,7 @@ struct Pipeline::Impl {
     velocity_ref_applied = v_a;
     velocity_cur_applied = v_b;
     run_nodes(*ref, *cur, k.hint, again, false);
+    const SweepVelocity cur_motion = with_correction(v_b, sweep_correction);
     velocity_ref_applied = keep_ref;
     velocity_cur_applied = keep_cur;
     sweep_correction = keep_correction;
@@ -599,6 +619,7 @@ struct Pipeline::Impl {
         rotation_angle_deg(dT.topLeftCorner<3, 3>()) > kMaxSmoothingCorrectionDeg)
       return;
     r.T_prev_cur_previous_smoothed = again.T_prev_cur;
+    r.T_prev_cur_at_pose_time_previous_smoothed = step_at_pose_times(*k.ref_raw, v_a, again.T_prev_cur, *k.cur_raw, cur_motion);
   }
 
   /// runner.keyframe_anchoring, once the step is solved and scan_last is this scan as it will be
@@ -606,17 +627,18 @@ struct Pipeline::Impl {
   /// correction now. With fixed_lag_smoothing the LAST scan's step is final now (revised or not):
   /// that one is anchored and handed back corrected as the revision, and this scan waits.
   void anchor_step(StepResult& r) {
-    AnchorScan now{scan_last, velocity_last_applied, velocity_last_estimated, r.has_step, r.ok, r.deskewed, r.T_prev_cur};
+    AnchorScan now{scan_last,  velocity_last_applied, velocity_last_estimated, r.has_step,
+                   r.ok,       r.deskewed,            r.T_prev_cur_at_pose_time};
     if (!config.runner.fixed_lag_smoothing) {
       anchor_scan_step(now, r);
-      r.T_prev_cur = now.step;
+      r.T_prev_cur_at_pose_time = now.step;
       return;
     }
     if (anchor_lagged) {
       AnchorScan& last = *anchor_lagged;
-      if (r.T_prev_cur_previous_smoothed) last.step = *r.T_prev_cur_previous_smoothed;
+      if (r.T_prev_cur_at_pose_time_previous_smoothed) last.step = *r.T_prev_cur_at_pose_time_previous_smoothed;
       anchor_scan_step(last, r);
-      if (last.has_step && last.ok) r.T_prev_cur_previous_smoothed = last.step;
+      if (last.has_step && last.ok) r.T_prev_cur_at_pose_time_previous_smoothed = last.step;
     }
     anchor_lagged = std::move(now);
   }
@@ -648,7 +670,11 @@ struct Pipeline::Impl {
     lvo_motion_hint hint{};
     hint.struct_size = sizeof(lvo_motion_hint);
     hint.has_prediction = 1;
-    sdk::to_array(anchor.T_anchor_cur(), hint.T_prev_cur);
+    // The anchor chains poses at the scans' pose times; the solver registers the scans as
+    // deskewed to their scan times.
+    const Eigen::Matrix4d T_scan_pose_anchor = T_scan_pose(*anchor_ref.scan, anchor_ref.applied);
+    const Eigen::Matrix4d T_scan_pose_cur = T_scan_pose(*a.scan, a.applied);
+    sdk::to_array(T_scan_pose_anchor * anchor.T_anchor_cur() * T_scan_pose_cur.inverse(), hint.T_prev_cur);
     lvo_solve_input input{};
     input.struct_size = sizeof(lvo_solve_input);
     input.scan_prev = &view_anchor;
@@ -674,7 +700,7 @@ struct Pipeline::Impl {
     pose.struct_size = sizeof(lvo_pose_out);
     try {
       anchor_solver->solve(input, pose);
-      const Eigen::Matrix4d T = sdk::to_matrix(pose.T_prev_cur);
+      const Eigen::Matrix4d T = T_scan_pose_anchor.inverse() * sdk::to_matrix(pose.T_prev_cur) * T_scan_pose_cur;
       const Eigen::Matrix4d D = anchor.T_anchor_cur().inverse() * T;
       spdlog::debug("keyframe anchoring: scan {} against {}: {:.4f} m, {:.4f} deg from the chain ({} dense residuals)",
                     a.scan->scan_index, anchor_ref.scan->scan_index, D.topRightCorner<3, 1>().norm(),
@@ -705,7 +731,7 @@ struct Pipeline::Impl {
       velocity_before_ref = velocity_ref_anchor;  // the previous step's motion: the sweep before this reference's
       R_before_ref = R_ref_anchor;
       velocity_ref_anchor.reset();
-      T_ref_last = Eigen::Matrix4d::Identity();
+      T_ref_last = T_ref_last_at_pose_time = Eigen::Matrix4d::Identity();
     }
     r.has_step = scan_ref != nullptr;
     r.keyframe_index = scan_ref ? scan_ref->scan_index : in.scan->scan_index;
@@ -739,7 +765,7 @@ struct Pipeline::Impl {
       if (spare_frames.size() < 4) spare_frames.push_back(std::move(in.frames));
     }
 
-    Eigen::Matrix4d T_ref_cur = Eigen::Matrix4d::Identity();
+    Eigen::Matrix4d T_ref_cur = Eigen::Matrix4d::Identity(), T_ref_cur_at_pose_time = Eigen::Matrix4d::Identity();
     if (r.has_step) {
       run_nodes(*scan_ref, *cur, hint, r, true);
       cur = solve_again_deskewed(consecutive, dt_s, in.scan, cur, hint, r);
@@ -747,6 +773,10 @@ struct Pipeline::Impl {
       if (r.ok) {
         T_ref_cur = r.T_prev_cur;
         r.T_prev_cur = T_ref_last.inverse() * T_ref_cur;  // callers chain scan-to-scan steps
+        const SweepVelocity cur_motion = with_correction(velocity_cur_applied, sweep_correction);
+        T_ref_cur_at_pose_time = step_at_pose_times(*scan_ref, velocity_ref_applied, T_ref_cur, *in.scan, cur_motion);
+        r.T_prev_cur_at_pose_time = T_ref_last_at_pose_time.inverse() * T_ref_cur_at_pose_time;
+        r.T_scan_pose = T_scan_pose(*in.scan, cur_motion);
       }
     }
 
@@ -804,6 +834,7 @@ struct Pipeline::Impl {
       velocity_last_estimated = true;
     }
     T_ref_last = T_ref_cur;
+    T_ref_last_at_pose_time = T_ref_cur_at_pose_time;
     r.new_keyframe = last_becomes_reference;
     if (anchor_solver) anchor_step(r);
     in.scan.reset();
@@ -852,7 +883,7 @@ void Pipeline::reset() {
   impl_->velocity_last_estimated = impl_->velocity_ref_estimated = false;
   impl_->velocity_before_ref.reset();
   impl_->R_before_ref = impl_->R_ref_anchor = Eigen::Matrix3d::Identity();
-  impl_->T_ref_last = Eigen::Matrix4d::Identity();
+  impl_->T_ref_last = impl_->T_ref_last_at_pose_time = Eigen::Matrix4d::Identity();
   impl_->last_becomes_reference = true;
   impl_->velocity_last.reset();
   impl_->velocity_last_applied = impl_->velocity_ref_applied = SweepVelocity{};

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "lvo/pose_time.hpp"
+
 namespace lvo {
 
 Odometry::Odometry(const PipelineConfig& config) : pipeline_(config) {}
@@ -11,8 +13,9 @@ ScanRecord Odometry::process(std::shared_ptr<const LidarScan> scan) { return fin
 ScanRecord Odometry::finish(ProjectedScan projected) {
   ScanRecord rec;
   rec.scan_index = projected.scan().scan_index;
-  rec.timestamp_s = static_cast<double>(projected.scan().timestamp_ns()) * 1e-9;
-  const double dt_s = scans_ ? rec.timestamp_s - t_prev_s_ : 0.0;
+  rec.timestamp_s = static_cast<double>(pose_time_ns(projected.scan())) * 1e-9;
+  const double scan_time_s = static_cast<double>(projected.scan().timestamp_ns()) * 1e-9;
+  const double dt_s = scans_ ? scan_time_s - t_prev_s_ : 0.0;
   const std::optional<Eigen::Matrix4d> predicted = motion_.predict(dt_s);
 
   rec.step = pipeline_.step(std::move(projected), predicted);
@@ -24,18 +27,20 @@ ScanRecord Odometry::finish(ProjectedScan projected) {
     // Never an unflagged identity: predict from the last good motion (identity only if none yet).
     rec.status = "fallback";
     rec.step.T_prev_cur = predicted.value_or(Eigen::Matrix4d::Identity());
+    rec.step.T_prev_cur_at_pose_time = rec.step.T_prev_cur;  // the same at constant velocity
+    rec.step.T_scan_pose.setIdentity();
     spdlog::warn("scan {}: step failed ({}); using the constant-velocity prediction", rec.scan_index, rec.step.failure);
   }
-  if (rec.step.T_prev_cur_previous_smoothed && previous_ok_) {
-    T_world_sensor_ = T_world_previous_ * *rec.step.T_prev_cur_previous_smoothed;
+  if (rec.step.T_prev_cur_at_pose_time_previous_smoothed && previous_ok_) {
+    T_world_sensor_ = T_world_previous_ * *rec.step.T_prev_cur_at_pose_time_previous_smoothed;
     rec.T_world_sensor_previous = T_world_sensor_;
   }
   T_world_previous_ = T_world_sensor_;
   previous_ok_ = rec.status == "ok";
-  T_world_sensor_ = T_world_sensor_ * rec.step.T_prev_cur;
+  T_world_sensor_ = T_world_sensor_ * rec.step.T_prev_cur_at_pose_time;
   rec.T_world_sensor = T_world_sensor_;
   ++scans_;
-  t_prev_s_ = rec.timestamp_s;
+  t_prev_s_ = scan_time_s;
   return rec;
 }
 

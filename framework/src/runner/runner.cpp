@@ -6,6 +6,7 @@
 #include <optional>
 #include <utility>
 
+#include <Eigen/LU>
 #include <spdlog/spdlog.h>
 
 #include "lvo/errors.hpp"
@@ -96,8 +97,9 @@ RunSummary run_odometry(const PipelineConfig& config, const RunOptions& options)
       write_held();
       held.emplace(rec.timestamp_s, rec.T_world_sensor);
     }
-    // (The map takes each scan at its pose as first estimated: smoothing moves it by millimetres.)
-    if (map) map->insert(*odometry.pipeline().last_scan(), rec.T_world_sensor);
+    // (The map takes each scan at its pose as first estimated: smoothing moves it by millimetres.
+    // The scan is deskewed to its scan time, the pose is at its pose time.)
+    if (map) map->insert(*odometry.pipeline().last_scan(), rec.T_world_sensor * rec.step.T_scan_pose.inverse());
     diagnostics.write(rec.scan_index, rec.timestamp_s, rec.status, rec.step);
     ++summary.scans;
     progress.update(summary.scans, summary.fallbacks);

@@ -1,5 +1,6 @@
 #include "lvo/sim/recording.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "lvo/ouster/metadata_json.hpp"
 #include "lvo/ouster/packet_encoder.hpp"
 #include "lvo/ouster/pcap_writer.hpp"
+#include "lvo/pose_time.hpp"
 #include "lvo/runner/trajectory_writers.hpp"
 #include "lvo/sim/rounded_path.hpp"
 #include "lvo/sim/sensor_metadata.hpp"
@@ -49,12 +51,12 @@ void write_text_atomically(const std::string& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
-/// GT lines in lvo run's convention: pose relative to the first scan's, stamped with column 0.
+/// GT lines in lvo run's convention: pose relative to the first scan's, at each scan's pose time.
 class GroundTruthWriter {
  public:
   explicit GroundTruthWriter(const RecordingFiles& f) : tum_(f.gt_tum + ".part"), kitti_(f.gt_kitti + ".part") {
     tum_ << "# timestamp tx ty tz qx qy qz qw  (lidarvo sim ground truth: os_sensor pose in the first scan's frame, "
-            "at each scan's column-0 time)\n";
+            "at each scan's pose time: column-0 time + 0.2113 of its sweep, lvo/pose_time.hpp)\n";
   }
   void add(double t_s, const Eigen::Isometry3d& T_world_sensor) {
     if (!have_first_) {
@@ -206,7 +208,12 @@ SimSummary write_simulated_recording(const SensorModel& model, uint64_t scans, c
       pcap.write_udp(capture_ns, port, port, packets[p]);
     }
     s.packets += packets.size();
-    gt.add(static_cast<double>(frame.timestamp_ns[0]) * 1e-9, model.T_world_sensor(frame.timestamp_ns[0]));
+    // Without motion during the sweep every column is fired from the column-0 pose: that is
+    // the scan's pose, whatever time it is stamped with.
+    const auto last_ns = std::max_element(frame.timestamp_ns.begin(), frame.timestamp_ns.end());
+    const int64_t t_pose_ns = pose_time_ns(static_cast<int64_t>(frame.timestamp_ns[0]), static_cast<int64_t>(*last_ns));
+    const uint64_t t_fired_ns = model.options().motion_during_sweep ? static_cast<uint64_t>(t_pose_ns) : frame.timestamp_ns[0];
+    gt.add(static_cast<double>(t_pose_ns) * 1e-9, model.T_world_sensor(t_fired_ns));
     if (progress) progress(k + 1, scans);
   }
   pcap.close();

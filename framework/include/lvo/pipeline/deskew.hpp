@@ -30,6 +30,15 @@ SweepVelocity velocity_of_step(const Eigen::Matrix4d& T_prev_cur, double dt_s);
 /// True if `scan` has the per-column timestamps deskew needs (a sweep of non-zero duration).
 bool can_deskew(const LidarScan& scan);
 
+/// Pose of the sensor tau_s after the scan time in its frame at the scan time, for a sensor
+/// moving as `velocity` says over a sweep of sweep_s: the transform deskew applies to a point
+/// fired at tau_s (p_scan_time = T p_fired).
+Eigen::Matrix4d sweep_pose(const SweepVelocity& velocity, double tau_s, double sweep_s);
+
+/// The sensor at the scan's pose time (lvo/pose_time.hpp) in its frame at the scan time, moving
+/// as `velocity` says; identity for a scan without the column times deskew needs.
+Eigen::Matrix4d T_scan_pose(const LidarScan& scan, const SweepVelocity& velocity);
+
 /// `out` = `scan` with xyz_m undistorted to scan.timestamp_ns() for a sensor moving at
 /// `velocity` (SweepVelocity says how each point moves). Reuses out's buffers.
 void deskew_scan(const LidarScan& scan, const SweepVelocity& velocity, LidarScan& out);

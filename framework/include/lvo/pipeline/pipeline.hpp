@@ -30,7 +30,12 @@ struct StepResult {
   bool has_step = false;  ///< false for the first scan (nothing to match against)
   bool ok = false;        ///< a pose was estimated and passed the sanity checks
   std::string failure;    ///< why not ok (empty when ok)
-  Eigen::Matrix4d T_prev_cur = Eigen::Matrix4d::Identity();  ///< p_prev = T_prev_cur * p_cur (os_sensor frames)
+  Eigen::Matrix4d T_prev_cur = Eigen::Matrix4d::Identity();  ///< p_prev = T_prev_cur * p_cur (os_sensor frames at the scan times)
+  /// The same step between the two scans' pose times (lvo/pose_time.hpp): what the trajectory
+  /// chains (with keyframe anchoring, corrected). T_prev_cur is what the stages work with.
+  Eigen::Matrix4d T_prev_cur_at_pose_time = Eigen::Matrix4d::Identity();
+  /// This scan's sensor at its pose time in its frame at the scan time (identity if not deskewed).
+  Eigen::Matrix4d T_scan_pose = Eigen::Matrix4d::Identity();
   size_t num_features_prev = 0, num_features_cur = 0;
   size_t num_matches = 0, num_lifted = 0, num_inliers = 0;
   double rmse_m = 0, condition = 0;
@@ -38,9 +43,10 @@ struct StepResult {
   uint64_t keyframe_index = 0;  ///< scan_index of the reference this scan was matched against
   bool new_keyframe = false;    ///< this scan is the reference of the next step
   /// runner.fixed_lag_smoothing: the PREVIOUS step (the scan before the last -> the last) solved
-  /// again now that this step's motion is known (with keyframe anchoring, and its correction);
-  /// replaces the one returned a scan ago.
+  /// again now that this step's motion is known; replaces the one returned a scan ago. Between
+  /// the scan times, and between the pose times (with keyframe anchoring, and its correction).
   std::optional<Eigen::Matrix4d> T_prev_cur_previous_smoothed;
+  std::optional<Eigen::Matrix4d> T_prev_cur_at_pose_time_previous_smoothed;
   StageTimes times;  ///< includes the smoothing pass
 };
 

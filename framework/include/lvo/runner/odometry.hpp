@@ -20,10 +20,10 @@ namespace lvo {
 /// What happened to one scan.
 struct ScanRecord {
   uint64_t scan_index = 0;
-  double timestamp_s = 0;
+  double timestamp_s = 0;  ///< the scan's pose time (lvo/pose_time.hpp), what T_world_sensor holds at
   std::string status;  ///< "first", "ok" or "fallback" (diagnostics.csv)
   StepResult step;     ///< for a fallback, step.T_prev_cur is the prediction actually used
-  Eigen::Matrix4d T_world_sensor = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d T_world_sensor = Eigen::Matrix4d::Identity();  ///< os_sensor at the pose time, first scan's frame
   /// runner.fixed_lag_smoothing: the previous scan's pose, revised (step.T_prev_cur_previous_smoothed);
   /// T_world_sensor already follows from it. Writers hold each pose back one scan for this.
   std::optional<Eigen::Matrix4d> T_world_sensor_previous;
@@ -53,7 +53,7 @@ class Odometry {
   Eigen::Matrix4d T_world_sensor_ = Eigen::Matrix4d::Identity();
   Eigen::Matrix4d T_world_previous_ = Eigen::Matrix4d::Identity();  // the scan before the last's pose
   bool previous_ok_ = false;  // the last scan's step was "ok" (its pose may be revised)
-  double t_prev_s_ = 0;
+  double t_prev_s_ = 0;  // scan time of the last scan
   uint64_t scans_ = 0;  // since the last reset
 };
 
