@@ -421,3 +421,36 @@ TEST(PoseTime, TheStepsBetweenPoseTimesMissTheMotionWithinTheSweepLessThanBetwee
 }
 
 }  // namespace
+
+namespace {
+
+// runner.pose_time_fraction: 0 puts the poses at the scan times (column 0), e.g. for a ground
+// truth stamped there: then the trajectory is the chain of the stages' own scan-time steps.
+TEST(PoseTime, FractionZeroGivesTheScanTimeChain) {
+  const fs::path seq = sequence("urban", "walk", kWalkScans);
+  lvo::test::TempDir dir("lvo_pose_time");
+  std::string yaml = lvo::test::read_text((lvo::test::source_dir() / "configs" / "default.yaml").string());
+  const std::string on = "keyframe_anchoring: true";  // anchoring corrects only the output chain
+  const auto at = yaml.find(on);
+  ASSERT_NE(at, std::string::npos) << "configs/default.yaml should set runner.keyframe_anchoring: true";
+  yaml.replace(at, on.size(), "keyframe_anchoring: false\n  pose_time_fraction: 0");
+  const fs::path path = dir.path() / "scan_times.yaml";
+  std::ofstream(path) << yaml;
+  lvo::host::PluginRegistry registry;
+  const lvo::PipelineConfig config = lvo::load_pipeline_config(path.string(), registry);
+  ASSERT_EQ(config.runner.pose_time_fraction, 0.0);
+  lvo::Odometry odometry(config);
+  const auto source = lvo::open_scan_source((seq / "scan.pcap").string(), lvo::SourceOptions{});
+  int steps = 0;
+  while (std::optional<lvo::LidarScan> scan = source->next()) {
+    const double scan_time_s = static_cast<double>(scan->timestamp_ns()) * 1e-9;
+    const lvo::ScanRecord rec = odometry.process(std::make_shared<const lvo::LidarScan>(std::move(*scan)));
+    EXPECT_EQ(rec.timestamp_s, scan_time_s);
+    if (rec.status != "ok") continue;
+    ++steps;
+    EXPECT_LT((rec.step.T_prev_cur_at_pose_time - rec.step.T_prev_cur).norm(), 1e-12) << "scan " << rec.scan_index;
+  }
+  EXPECT_EQ(steps, kWalkScans - 1);
+}
+
+}  // namespace

@@ -83,17 +83,25 @@ TEST(SimGroundTruth, ThePoseIsTheOneAtThePoseTimeOrTheColumnZeroOneWithoutSweepM
   traj.T_world_sensor = [accel_mps2](double t_s) {
     return Eigen::Isometry3d(Eigen::Translation3d(0.5 * accel_mps2 * t_s * t_s, 0.0, 0.0));
   };
-  const double pose_offset_s = kPoseTimeSweepFraction * 0.0999023;
-  for (const bool motion_during_sweep : {true, false}) {
-    SCOPED_TRACE(motion_during_sweep ? "motion during the sweep" : "no motion during the sweep");
+  struct Case {
+    const char* name;
+    bool motion_during_sweep;
+    double fraction;
+  };
+  for (const Case& c : {Case{"motion during the sweep", true, kPoseTimeSweepFraction},
+                        Case{"no motion during the sweep", false, kPoseTimeSweepFraction},
+                        Case{"--pose-time-fraction 0", true, 0.0}}) {
+    SCOPED_TRACE(c.name);
     SensorModelOptions o;
-    o.motion_during_sweep = motion_during_sweep;
+    o.motion_during_sweep = c.motion_during_sweep;
+    o.pose_time_fraction = c.fraction;
     const SensorModel model(lvo::sim::test::nominal_sensor(), *scene, traj, o, 3);
     lvo::test::TempDir dir("lvo_sim_gt");
     const SimSummary s = write_simulated_recording(model, 4, dir.path().string(), "gt test");
     const eval::Trajectory tum = eval::read_trajectory(s.files.gt_tum);
     ASSERT_EQ(tum.size(), 4u);
-    const double t0_s = motion_during_sweep ? pose_offset_s : 0.0;  // when the first pose holds
+    const double pose_offset_s = c.fraction * 0.0999023;
+    const double t0_s = c.motion_during_sweep ? pose_offset_s : 0.0;  // when the first pose holds
     for (std::size_t k = 0; k < 4; ++k) {
       const double t_s = 0.1 * static_cast<double>(k) + t0_s;
       const double x_m = 0.5 * accel_mps2 * (t_s * t_s - t0_s * t0_s);

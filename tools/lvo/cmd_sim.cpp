@@ -27,6 +27,9 @@ const std::vector<OptionSpec>& sim_options() {
       {"no-noise", 0, false, "an ideal sensor: no photon/range noise, no dark counts (values still quantised)", ""},
       {"no-operator", 0, false, "handheld trajectories: leave out the operator's body", ""},
       {"no-sweep-motion", 0, false, "fire every column from its scan's column-0 pose (no motion distortion; unrealistic)", ""},
+      {"pose-time-fraction", 0, true,
+       "when in each sweep the ground truth holds the pose, as a fraction of the sweep after column 0 (default "
+       "0.2113, lvo run's runner.pose_time_fraction; 0 = the scan time)", "F"},
       {"ambient-rays", 0, true, "rays per pixel for the near-IR channel (default 3; 1 = point sampling, faster)", "N"},
       {"threads", 'j', true, "ray casting threads (default 2)", "N"},
       {"help", 'h', false, "this help", ""},
@@ -66,6 +69,9 @@ sim::SimOptions sim_options_from(const Args& args) {
   o.sensor.motion_during_sweep = !args.has("no-sweep-motion");
   o.sensor.threads = static_cast<int>(bounded_int(args, "threads", 2, 1, 16));
   o.sensor.ambient_rays = static_cast<int>(bounded_int(args, "ambient-rays", 3, 1, 16));
+  o.sensor.pose_time_fraction = args.get_double("pose-time-fraction", kPoseTimeSweepFraction);
+  if (!(o.sensor.pose_time_fraction >= 0.0 && o.sensor.pose_time_fraction <= 1.0))
+    throw UsageError{"--pose-time-fraction must be in 0..1 (got " + std::to_string(o.sensor.pose_time_fraction) + ")"};
   return o;
 }
 

@@ -20,11 +20,12 @@ namespace lvo {
 /// Pose time = first column time + this fraction of the sweep (the first Gauss-Legendre node).
 inline constexpr double kPoseTimeSweepFraction = 0.21132486540518713;  // (1 - 1/sqrt(3)) / 2
 
-/// Pose time of a sweep whose columns were fired from first_column_ns to last_column_ns.
-int64_t pose_time_ns(int64_t first_column_ns, int64_t last_column_ns);
+/// Pose time of a sweep whose columns were fired from first_column_ns to last_column_ns, at
+/// `fraction` of it (runner.pose_time_fraction; 0 = the scan time).
+int64_t pose_time_ns(int64_t first_column_ns, int64_t last_column_ns, double fraction = kPoseTimeSweepFraction);
 
 /// The scan's pose time: from its column-0 time to its latest column time. A scan without
 /// per-column times spanning a sweep (nothing to place the pose in) has its scan time.
-int64_t pose_time_ns(const LidarScan& scan);
+int64_t pose_time_ns(const LidarScan& scan, double fraction = kPoseTimeSweepFraction);
 
 }  // namespace lvo

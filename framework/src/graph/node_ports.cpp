@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "lvo/pose_time.hpp"
+
 namespace lvo::graph {
 
 const std::vector<KindSpec>& kind_specs() {
@@ -117,6 +119,11 @@ const std::vector<host::ParamInfo>& runner_params() {
       number("anchor_translation_gain", 0.1, 0.0, 1.0, "",
              "With keyframe_anchoring: the same for the translation (a registration over a metre holds rotation better "
              "than the chain does, translation less so)."),
+      number("pose_time_fraction", kPoseTimeSweepFraction, 0.0, 1.0, "",
+             "When in its sweep each scan's pose is reported (trajectory.tum), as a fraction of the sweep after column "
+             "0: 0.2113, the first Gauss-Legendre node, is where a continuous-time fit is not biased by the motion "
+             "changing within the sweep; 0 gives the poses at the scan times (column 0), e.g. for a ground truth "
+             "stamped there."),
   };
   return params;
 }

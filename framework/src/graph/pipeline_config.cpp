@@ -272,6 +272,7 @@ RunnerConfig read_runner(const YAML::Node& node, const YamlContext& ctx) {
   r.anchor_every_scans = static_cast<int>(graph::param_number(v, "anchor_every_scans"));
   r.anchor_rotation_gain = graph::param_number(v, "anchor_rotation_gain");
   r.anchor_translation_gain = graph::param_number(v, "anchor_translation_gain");
+  r.pose_time_fraction = graph::param_number(v, "pose_time_fraction");
   if (r.keyframe_anchoring && r.keyframes)
     ctx.fail(graph::child(node, "keyframe_anchoring"), "runner.keyframe_anchoring",
              "cannot be combined with runner.keyframes (anchoring keeps the scan-to-scan steps and pulls them towards "

@@ -109,8 +109,9 @@ void set_velocity_change(SweepVelocity& v, const Eigen::Matrix3d& R_after, const
 /// reference was deskewed with; the current scan's deskew velocity plus the solver's correction).
 /// Both motions are relative to the same fit, so a wrong level common to both cancels.
 Eigen::Matrix4d step_at_pose_times(const LidarScan& ref, const SweepVelocity& ref_motion, const Eigen::Matrix4d& T_ref_cur,
-                                   const LidarScan& cur, const SweepVelocity& cur_motion) {
-  return T_scan_pose(ref, ref_motion).inverse() * T_ref_cur * T_scan_pose(cur, cur_motion);
+                                   const LidarScan& cur, const SweepVelocity& cur_motion, double pose_time_fraction) {
+  return T_scan_pose(ref, ref_motion, pose_time_fraction).inverse() * T_ref_cur *
+         T_scan_pose(cur, cur_motion, pose_time_fraction);
 }
 
 /// `applied` plus the solver's continuous-time correction, if it made one.
@@ -619,7 +620,8 @@ struct Pipeline::Impl {
         rotation_angle_deg(dT.topLeftCorner<3, 3>()) > kMaxSmoothingCorrectionDeg)
       return;
     r.T_prev_cur_previous_smoothed = again.T_prev_cur;
-    r.T_prev_cur_at_pose_time_previous_smoothed = step_at_pose_times(*k.ref_raw, v_a, again.T_prev_cur, *k.cur_raw, cur_motion);
+    r.T_prev_cur_at_pose_time_previous_smoothed = step_at_pose_times(*k.ref_raw, v_a, again.T_prev_cur, *k.cur_raw, cur_motion,
+                                                                     config.runner.pose_time_fraction);
   }
 
   /// runner.keyframe_anchoring, once the step is solved and scan_last is this scan as it will be
@@ -672,8 +674,9 @@ struct Pipeline::Impl {
     hint.has_prediction = 1;
     // The anchor chains poses at the scans' pose times; the solver registers the scans as
     // deskewed to their scan times.
-    const Eigen::Matrix4d T_scan_pose_anchor = T_scan_pose(*anchor_ref.scan, anchor_ref.applied);
-    const Eigen::Matrix4d T_scan_pose_cur = T_scan_pose(*a.scan, a.applied);
+    const double fraction = config.runner.pose_time_fraction;
+    const Eigen::Matrix4d T_scan_pose_anchor = T_scan_pose(*anchor_ref.scan, anchor_ref.applied, fraction);
+    const Eigen::Matrix4d T_scan_pose_cur = T_scan_pose(*a.scan, a.applied, fraction);
     sdk::to_array(T_scan_pose_anchor * anchor.T_anchor_cur() * T_scan_pose_cur.inverse(), hint.T_prev_cur);
     lvo_solve_input input{};
     input.struct_size = sizeof(lvo_solve_input);
@@ -774,9 +777,10 @@ struct Pipeline::Impl {
         T_ref_cur = r.T_prev_cur;
         r.T_prev_cur = T_ref_last.inverse() * T_ref_cur;  // callers chain scan-to-scan steps
         const SweepVelocity cur_motion = with_correction(velocity_cur_applied, sweep_correction);
-        T_ref_cur_at_pose_time = step_at_pose_times(*scan_ref, velocity_ref_applied, T_ref_cur, *in.scan, cur_motion);
+        T_ref_cur_at_pose_time = step_at_pose_times(*scan_ref, velocity_ref_applied, T_ref_cur, *in.scan, cur_motion,
+                                                    config.runner.pose_time_fraction);
         r.T_prev_cur_at_pose_time = T_ref_last_at_pose_time.inverse() * T_ref_cur_at_pose_time;
-        r.T_scan_pose = T_scan_pose(*in.scan, cur_motion);
+        r.T_scan_pose = T_scan_pose(*in.scan, cur_motion, config.runner.pose_time_fraction);
       }
     }
 

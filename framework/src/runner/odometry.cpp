@@ -6,14 +6,15 @@
 
 namespace lvo {
 
-Odometry::Odometry(const PipelineConfig& config) : pipeline_(config) {}
+Odometry::Odometry(const PipelineConfig& config)
+    : pipeline_(config), pose_time_fraction_(config.runner.pose_time_fraction) {}
 
 ScanRecord Odometry::process(std::shared_ptr<const LidarScan> scan) { return finish(prepare(std::move(scan))); }
 
 ScanRecord Odometry::finish(ProjectedScan projected) {
   ScanRecord rec;
   rec.scan_index = projected.scan().scan_index;
-  rec.timestamp_s = static_cast<double>(pose_time_ns(projected.scan())) * 1e-9;
+  rec.timestamp_s = static_cast<double>(pose_time_ns(projected.scan(), pose_time_fraction_)) * 1e-9;
   const double scan_time_s = static_cast<double>(projected.scan().timestamp_ns()) * 1e-9;
   const double dt_s = scans_ ? scan_time_s - t_prev_s_ : 0.0;
   const std::optional<Eigen::Matrix4d> predicted = motion_.predict(dt_s);

@@ -24,7 +24,7 @@ namespace lvo::sim {
 
 namespace {
 
-constexpr int kSimVersion = 1;  // bump when the same parameters would give different data
+constexpr int kSimVersion = 2;  // bump when the same parameters would give different data (2: GT at pose times)
 // Host capture clock: a fixed date, so a recording is reproducible byte for byte.
 constexpr int64_t kCaptureEpoch_ns = 1'717'200'000'000'000'000;
 constexpr int64_t kPacketLatency_ns = 60'000;  // sensor -> host
@@ -54,9 +54,11 @@ void write_text_atomically(const std::string& path, const std::string& text) {
 /// GT lines in lvo run's convention: pose relative to the first scan's, at each scan's pose time.
 class GroundTruthWriter {
  public:
-  explicit GroundTruthWriter(const RecordingFiles& f) : tum_(f.gt_tum + ".part"), kitti_(f.gt_kitti + ".part") {
+  GroundTruthWriter(const RecordingFiles& f, double pose_time_fraction)
+      : tum_(f.gt_tum + ".part"), kitti_(f.gt_kitti + ".part") {
     tum_ << "# timestamp tx ty tz qx qy qz qw  (lidarvo sim ground truth: os_sensor pose in the first scan's frame, "
-            "at each scan's pose time: column-0 time + 0.2113 of its sweep, lvo/pose_time.hpp)\n";
+            "at each scan's pose time: column-0 time + "
+         << pose_time_fraction << " of its sweep, lvo/pose_time.hpp)\n";
   }
   void add(double t_s, const Eigen::Isometry3d& T_world_sensor) {
     if (!have_first_) {
@@ -139,7 +141,8 @@ std::string recording_parameters(const SimOptions& o) {
     << " scans=" << o.scans << " seed=" << o.seed << " profile=" << (o.profile ? to_string(*o.profile) : "default")
     << " meta=" << (o.metadata_path.empty() ? "nominal-OS-1-128" : fs::absolute(o.metadata_path).string())
     << " noise=" << (o.sensor.noise ? 1 : 0) << " operator=" << (o.sensor.operator_body ? 1 : 0)
-    << " ambient_rays=" << o.sensor.ambient_rays << " sweep_motion=" << (o.sensor.motion_during_sweep ? 1 : 0);
+    << " ambient_rays=" << o.sensor.ambient_rays << " sweep_motion=" << (o.sensor.motion_during_sweep ? 1 : 0)
+    << " pose_time_fraction=" << o.sensor.pose_time_fraction;
   return json_safe(p.str());
 }
 
@@ -187,7 +190,7 @@ SimSummary write_simulated_recording(const SensorModel& model, uint64_t scans, c
   write_text_atomically(s.files.json, metadata_json(sensor, "lidarvo sim: " + parameters));
 
   ouster::PcapWriter pcap(s.files.pcap + ".part");
-  GroundTruthWriter gt(s.files);
+  GroundTruthWriter gt(s.files, model.options().pose_time_fraction);
   const ouster::PacketIdentity identity{sensor.initialization_id, serial_number(sensor.prod_sn), 1};
   const int cpp = sensor.columns_per_packet;
   // Port 0 in metadata means "not recorded"; the packets still need a port.
@@ -211,7 +214,8 @@ SimSummary write_simulated_recording(const SensorModel& model, uint64_t scans, c
     // Without motion during the sweep every column is fired from the column-0 pose: that is
     // the scan's pose, whatever time it is stamped with.
     const auto last_ns = std::max_element(frame.timestamp_ns.begin(), frame.timestamp_ns.end());
-    const int64_t t_pose_ns = pose_time_ns(static_cast<int64_t>(frame.timestamp_ns[0]), static_cast<int64_t>(*last_ns));
+    const int64_t t_pose_ns = pose_time_ns(static_cast<int64_t>(frame.timestamp_ns[0]), static_cast<int64_t>(*last_ns),
+                                           model.options().pose_time_fraction);
     const uint64_t t_fired_ns = model.options().motion_during_sweep ? static_cast<uint64_t>(t_pose_ns) : frame.timestamp_ns[0];
     gt.add(static_cast<double>(t_pose_ns) * 1e-9, model.T_world_sensor(t_fired_ns));
     if (progress) progress(k + 1, scans);

@@ -8,6 +8,7 @@
 
 #include "lvo/host/plugin_instance.hpp"
 #include "lvo/host/plugin_registry.hpp"
+#include "lvo/pose_time.hpp"
 
 namespace lvo {
 
@@ -47,6 +48,8 @@ struct RunnerConfig {
   int anchor_every_scans = 4;           ///< with keyframe_anchoring: scans between registrations
   double anchor_rotation_gain = 0.35;     ///< ... fraction of the rotation difference removed per registration
   double anchor_translation_gain = 0.1;   ///< ... and of the translation difference
+  /// When in its sweep each scan's pose is reported (fraction of the sweep after column 0; lvo/pose_time.hpp)
+  double pose_time_fraction = kPoseTimeSweepFraction;
 };
 
 struct PipelineConfig {

@@ -37,7 +37,7 @@ Eigen::Matrix4d sweep_pose(const SweepVelocity& velocity, double tau_s, double s
 
 /// The sensor at the scan's pose time (lvo/pose_time.hpp) in its frame at the scan time, moving
 /// as `velocity` says; identity for a scan without the column times deskew needs.
-Eigen::Matrix4d T_scan_pose(const LidarScan& scan, const SweepVelocity& velocity);
+Eigen::Matrix4d T_scan_pose(const LidarScan& scan, const SweepVelocity& velocity, double pose_time_fraction);
 
 /// `out` = `scan` with xyz_m undistorted to scan.timestamp_ns() for a sensor moving at
 /// `velocity` (SweepVelocity says how each point moves). Reuses out's buffers.

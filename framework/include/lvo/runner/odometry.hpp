@@ -49,6 +49,7 @@ class Odometry {
 
  private:
   Pipeline pipeline_;
+  double pose_time_fraction_;  // runner.pose_time_fraction
   ConstantVelocity motion_;
   Eigen::Matrix4d T_world_sensor_ = Eigen::Matrix4d::Identity();
   Eigen::Matrix4d T_world_previous_ = Eigen::Matrix4d::Identity();  // the scan before the last's pose

@@ -11,6 +11,7 @@
 #include "lvo/ouster/packet_format.hpp"
 #include "lvo/ouster/raw_frame.hpp"
 #include "lvo/ouster/xyz_lut.hpp"
+#include "lvo/pose_time.hpp"
 #include "lvo/sensor_info.hpp"
 #include "lvo/sim/primitives.hpp"
 #include "lvo/sim/radiometry.hpp"
@@ -31,6 +32,9 @@ struct SensorModelOptions {
   /// moving sensor's scans are distorted. false: every column of scan k from the pose at its
   /// column-0 time (an idealised, undistorted sensor; timestamps are unchanged).
   bool motion_during_sweep = true;
+  /// When in each sweep the ground truth holds the pose (fraction of the sweep after column 0):
+  /// lvo run's runner.pose_time_fraction, so that the two pair by timestamp.
+  double pose_time_fraction = kPoseTimeSweepFraction;
   /// Rays per pixel for the passive near-IR: a real pixel integrates the light over its field of
   /// view, so edges, shadows and fine texture average out instead of aliasing into patterns that
   /// stick to the pixel grid (which biases image trackers towards zero motion). The first ray
