@@ -54,7 +54,9 @@ void associate_by_timestamp(const Trajectory& gt, const Trajectory& est, const A
                      std::to_string(o.max_time_diff_s) + " s: GT " + gt.path + " spans " + seconds(gt.timestamps_s.front()) +
                      ".." + seconds(gt.timestamps_s.back()) + " s, estimate " + est.path + " spans " +
                      seconds(est_stamps_s.front()) + ".." + seconds(est_stamps_s.back()) +
-                     " s (with offset); check that both use the same clock, or set --t-offset / --t-max-diff");
+                     " s (with offset); check that both use the same clock, or set --t-offset / --t-max-diff (lvo run "
+                     "stamps each pose at its scan's pose time, column 0 + 0.2113 of the sweep: for a GT stamped at "
+                     "the scan times run with runner.pose_time_fraction: 0)");
 }
 
 void associate_by_index(const Trajectory& gt, const Trajectory& est, AssociatedPoses& out) {
