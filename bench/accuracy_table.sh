@@ -12,7 +12,8 @@
 #                  standing straight down the hallway (flat in geometry, textured), ~50 m
 # Tables:
 #   1 grid      `lvo compare` of every shipped config (configs/*.yaml that `lvo check` accepts) on the
-#               walk, plus the seed's nine with runner.deskew switched on (temporary YAMLs)
+#               walk, plus the seed's nine with runner.deskew switched on, and with deskew and
+#               runner.fixed_lag_smoothing (temporary YAMLs)
 #   2 ablation  the urban loop: end-point error and drift of klt_ambient with each capability added
 #               alone and together (temporary YAMLs made from the shipped configs with sed), the
 #               shipped klt_ambient_p2plane, combined (+ p2plane) and default
@@ -109,6 +110,9 @@ if [[ $skip != *grid* ]]; then
   grid=("${shipped[@]}")
   for cfg in configs/{orb,brisk,klt}_{intensity,ambient,range}.yaml; do
     [ -f "$cfg" ] && grid+=("$(variant "$(basename "$cfg" .yaml)+deskew" "$cfg" deskew)")
+  done
+  for cfg in configs/{orb,brisk,klt}_{intensity,ambient,range}.yaml; do
+    [ -f "$cfg" ] && grid+=("$(variant "$(basename "$cfg" .yaml)+deskew+smoothing" "$cfg" deskew smoothing)")
   done
   grid+=("$(variant default-anchoring configs/default.yaml noanchoring)" "$(variant default+smoothing configs/default.yaml smoothing)")
   compare "$work/grid" "$walk" "${grid[@]}"
@@ -226,7 +230,7 @@ for kind, cdir, sim in sections:
     if kind in ("grid", "nosweep"):
         out += [f"### Grid: every shipped config on the urban walk ({simname})" if kind == "grid" else
                 f"### The seed's nine on the urban walk without motion distortion ({simname})", "",
-                ("Per-step error E_i (docs/METRICS.md §5): population std of x [m] and of roll/pitch/yaw [deg], RMSE of |t| and of the angle; drift over 10..80 m; ATE after SE(3) alignment. Issue target (seed Table 4.1): x std <= 0.056 m, rotation std <= 0.024 deg. `+deskew` rows: the shipped YAML with `runner.deskew: true` added." if kind == "grid" else
+                ("Per-step error E_i (docs/METRICS.md §5): population std of x [m] and of roll/pitch/yaw [deg], RMSE of |t| and of the angle; drift over 10..80 m; ATE after SE(3) alignment. Issue target (seed Table 4.1): x std <= 0.056 m, rotation std <= 0.024 deg. `+deskew` rows: the shipped YAML with `runner.deskew: true` added; `+deskew+smoothing` also `runner.fixed_lag_smoothing: true` (still feature-only: umeyama on the features, the poses one scan late)." if kind == "grid" else
                  "The same walk simulated with `lvo sim --no-sweep-motion`: every column fired from its scan's first pose, so the scans are not bent by the motion during the sweep (as a sensor that scans instantly would see it; unrealistic for a hand-held lidar). Columns as in the grid."), "",
                 "| config | solver, runner | x std [m] | roll std [deg] | pitch std [deg] | yaw std [deg] | step RMSE t [m] | step RMSE r [deg] | drift [%] | drift [deg/m] | ATE [m] | fallbacks | ms/scan |",
                 "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
