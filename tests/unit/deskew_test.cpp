@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "lvo/pipeline/deskew.hpp"
+#include "lvo/pose_time.hpp"
 
 namespace {
 
@@ -141,6 +142,34 @@ TEST(Deskew, InvalidPixelsAreLeftAlone) {
   lvo::LidarScan out;
   lvo::deskew_scan(m.scan, walking(), out);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(out.xyz_m[15 + k], m.scan.xyz_m[15 + k]);
+}
+
+// The trajectory's poses are at each scan's pose time (lvo/pose_time.hpp); the pipeline moves a
+// scan-time pose there with the same sweep model deskew applies to the points.
+TEST(PoseTimeDefinition, IsTheGaussNodeOfTheSweepAndTheSensorThereFollowsTheDeskewModel) {
+  lvo::SweepVelocity v = walking();
+  v.angular_change_rad_per_s2 = Eigen::Vector3d(0.5, 3.0, -1.0);
+  v.linear_change_m_per_s2 = Eigen::Vector3d(0.3, -0.5, 2.0);
+  MovingScan m = render(v);
+  const int64_t last_ns = m.scan.column_timestamp_ns.back();
+  const double sweep_s = static_cast<double>(last_ns - kScanStart_ns) * 1e-9;
+  EXPECT_NEAR(lvo::kPoseTimeSweepFraction, 0.5 - 0.5 / std::sqrt(3.0), 1e-15);
+  EXPECT_EQ(lvo::pose_time_ns(m.scan),
+            kScanStart_ns + std::llround(lvo::kPoseTimeSweepFraction * static_cast<double>(last_ns - kScanStart_ns)));
+  EXPECT_EQ(lvo::pose_time_ns(m.scan, 0.0), kScanStart_ns);
+  EXPECT_EQ(lvo::pose_time_ns(m.scan, 1.0), last_ns);
+  // The sensor at the pose time, in the scan-time frame, as render() moved it.
+  const double tau_s = static_cast<double>(lvo::pose_time_ns(m.scan) - kScanStart_ns) * 1e-9;
+  const double b_s2 = 0.5 * tau_s * (tau_s - sweep_s);
+  const Eigen::Matrix4d T = lvo::T_scan_pose(m.scan, v, lvo::kPoseTimeSweepFraction);
+  EXPECT_LT((T.topLeftCorner<3, 3>() - exp_so3(v.angular_rad_per_s * tau_s + v.angular_change_rad_per_s2 * b_s2)).norm(), 1e-12);
+  EXPECT_LT((T.topRightCorner<3, 1>() - (v.linear_m_per_s * tau_s + v.linear_change_m_per_s2 * b_s2)).norm(), 1e-12);
+  const double moved_m = T.topRightCorner<3, 1>().norm();
+  EXPECT_GT(moved_m, 0.02);  // 21 ms at 1.4 m/s
+  EXPECT_EQ(lvo::T_scan_pose(m.scan, v, 0.0), Eigen::Matrix4d::Identity()) << "fraction 0: the scan time";
+  m.scan.column_timestamp_ns.clear();  // no column times: the pose is at the scan time
+  EXPECT_EQ(lvo::pose_time_ns(m.scan), 0);
+  EXPECT_EQ(lvo::T_scan_pose(m.scan, v, lvo::kPoseTimeSweepFraction), Eigen::Matrix4d::Identity());
 }
 
 }  // namespace
