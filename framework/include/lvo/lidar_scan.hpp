@@ -36,8 +36,8 @@ struct LidarScan {
   bool has_near_ir() const { return !near_ir.empty(); }
   bool has_reflectivity() const { return !reflectivity.empty(); }
 
-  /// Scan time: the timestamp of column 0 (measurement id 0), ns. Convention of lvo run's
-  /// trajectory.tum (seconds = this * 1e-9).
+  /// Scan time: the timestamp of column 0 (measurement id 0), ns. What the stages' steps are
+  /// between; trajectory.tum is at the pose time a little later (lvo/pose_time.hpp).
   int64_t timestamp_ns() const { return column_timestamp_ns.empty() ? 0 : column_timestamp_ns.front(); }
 
   /// Firing time of destaggered pixel (u, v): its source column is (v - shift[u]) mod W.

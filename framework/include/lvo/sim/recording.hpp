@@ -2,8 +2,8 @@
 // `lvo sim` as a library call: scene + trajectory + sensor model -> a recording folder
 //   scan.pcap   Ouster lidar UDP packets (IPv4-fragmented, Ethernet, classic pcap)
 //   scan.json   the sensor's metadata (nested v3 dialect)
-//   gt.tum      exact pose of os_sensor in the first scan's frame at each scan's column-0
-//               timestamp (seconds of the sensor clock): the convention `lvo run` writes
+//   gt.tum      exact pose of os_sensor in the first scan's frame at each scan's pose time
+//               (lvo/pose_time.hpp; seconds of the sensor clock): the convention `lvo run` writes
 //   gt.kitti    the same poses, 3x4 row-major
 //   sim.json    how it was made; written last, so its presence means the folder is complete
 #include <cstdint>
