@@ -91,5 +91,62 @@ TEST(Association, TimestampModeRefusesAKittiFile) {
   EXPECT_EQ(eval::associate(gt, est, o).mode, AssociationMode::Index);
 }
 
+// A sensor turning at a constant rate while moving at constant speed: pose at time t.
+Eigen::Matrix4d turning_pose(double t_s) {
+  const double yaw = 0.8 * t_s;
+  return pose(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d(1.3 * t_s, 0.2 * t_s, 0));
+}
+
+TEST(Association, InterpolatedGtIsThePoseAtTheEstimatesStamp) {
+  // GT at 100 Hz; the estimate 21.3 ms into each 100 ms (like lvo run's pose times): the nearest
+  // GT pose is 1.3 ms off, only interpolation gives the pose at the stamp.
+  std::vector<Eigen::Matrix4d> gt_poses, est_poses;
+  for (int i = 0; i <= 200; ++i) gt_poses.push_back(turning_pose(0.01 * i));
+  eval::Trajectory gt = make_trajectory(gt_poses, 0.0, 0.01, "gt");
+  eval::Trajectory est;
+  est.path = "est";
+  for (int k = 0; k < 19; ++k) {
+    est.timestamps_s.push_back(0.1 * k + 0.0213);
+    est.T_world_body.push_back(turning_pose(est.timestamps_s.back()));
+  }
+  AssociationOptions o;
+  o.interpolate_gt = true;
+  const eval::AssociatedPoses a = eval::associate(gt, est, o);
+  ASSERT_EQ(a.size(), 19u);
+  EXPECT_TRUE(a.gt_interpolated);
+  // Constant turn rate and velocity: slerp and linear interpolation are exact.
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_LT((a.T_world_gt[i] - a.T_world_est[i]).norm(), 1e-9) << i;
+  EXPECT_NEAR(a.max_abs_time_diff_s, 0.0013, 1e-6);
+  // The nearest GT pose instead is 1.3 ms away: 1.7 mm and 0.06 deg off at this motion.
+  o.interpolate_gt = false;
+  const eval::AssociatedPoses nearest = eval::associate(gt, est, o);
+  ASSERT_EQ(nearest.size(), 19u);
+  EXPECT_GT((nearest.T_world_gt[3] - nearest.T_world_est[3]).norm(), 1e-3);
+}
+
+TEST(Association, InterpolationNeedsGtOnBothSidesCloseEnough) {
+  std::vector<Eigen::Matrix4d> gt_poses;
+  for (int i = 0; i <= 10; ++i) gt_poses.push_back(turning_pose(0.1 * i));
+  eval::Trajectory gt = make_trajectory(gt_poses, 0.0, 0.1, "gt");
+  gt.timestamps_s.erase(gt.timestamps_s.begin() + 5);  // a 0.2 s hole between 0.4 and 0.6 s
+  gt.T_world_body.erase(gt.T_world_body.begin() + 5);
+  eval::Trajectory est;
+  est.path = "est";
+  for (const double t : {-0.05, 0.05, 0.25, 0.45, 0.55, 0.95, 1.05}) {
+    est.timestamps_s.push_back(t);
+    est.T_world_body.push_back(turning_pose(t));
+  }
+  AssociationOptions o;
+  o.interpolate_gt = true;
+  o.max_gt_gap_s = 0.15;
+  const eval::AssociatedPoses a = eval::associate(gt, est, o);
+  EXPECT_EQ(a.est_index, (std::vector<size_t>{1, 2, 5}));  // not before or after the GT, nor across the hole
+  o.max_gt_gap_s = 0.25;
+  EXPECT_EQ(eval::associate(gt, est, o).est_index, (std::vector<size_t>{1, 2, 3, 4, 5}));
+  o.time_offset_s = 50.0;  // another clock: nothing to interpolate at
+  const std::string err = association_error(gt, est, o);
+  EXPECT_NE(err.find("interpolated the GT at only 0 estimate stamp(s)"), std::string::npos) << err;
+}
+
 }  // namespace
 }  // namespace lvo::test

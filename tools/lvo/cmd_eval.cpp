@@ -24,6 +24,10 @@ std::vector<OptionSpec> eval_metric_options() {
       {"by-index", 0, false, "associate pose i with pose i (default: by timestamp when both files have stamps)", ""},
       {"t-max-diff", 0, true, "timestamp association tolerance (default 0.01)", "S"},
       {"t-offset", 0, true, "added to the estimate's timestamps before associating (default 0)", "S"},
+      {"interpolate", 0, false,
+       "by timestamp: the GT pose at each estimate's stamp, interpolated between the GT poses around it "
+       "(instead of the nearest GT pose within --t-max-diff)", ""},
+      {"t-max-gap", 0, true, "with --interpolate: the GT poses around a stamp at most this far apart (default 0.2)", "S"},
       {"align", 0, true, "alignment before ATE: none|origin|se3|sim3 (default se3, Umeyama)", "MODE"},
       {"n-to-align", 0, true, "align on the first N poses only (default: all)", "N"},
       {"segments", 0, true, "drift segment lengths, comma-separated (default 10,20,...,80)", "M,M,..."},
@@ -98,6 +102,10 @@ eval::EvalOptions eval_options_from(const Args& args) {
   o.association.max_time_diff_s = args.get_double("t-max-diff", o.association.max_time_diff_s);
   if (!(o.association.max_time_diff_s >= 0)) throw UsageError{"--t-max-diff must not be negative"};
   o.association.time_offset_s = args.get_double("t-offset", 0.0);
+  o.association.interpolate_gt = args.has("interpolate");
+  o.association.max_gt_gap_s = args.get_double("t-max-gap", o.association.max_gt_gap_s);
+  if (!(o.association.max_gt_gap_s >= 0)) throw UsageError{"--t-max-gap must not be negative"};
+  if (o.association.interpolate_gt && args.has("by-index")) throw UsageError{"--interpolate and --by-index exclude each other"};
   try {
     o.align = eval::parse_align_mode(args.get("align").value_or("se3"));
     o.rpe.unit = eval::parse_delta_unit(args.get("rpe-unit").value_or("f"));

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <Eigen/Geometry>
+
 #include "lvo/errors.hpp"
 
 namespace lvo::eval {
@@ -59,6 +61,46 @@ void associate_by_timestamp(const Trajectory& gt, const Trajectory& est, const A
                      "the scan times run with runner.pose_time_fraction: 0)");
 }
 
+/// The GT pose at each estimate stamp (+ offset), interpolated between the GT poses around it.
+void associate_interpolating(const Trajectory& gt, const Trajectory& est, const AssociationOptions& o, AssociatedPoses& out) {
+  out.gt_interpolated = true;
+  const std::vector<double>& stamps = gt.timestamps_s;
+  for (size_t e = 0; e < est.size(); ++e) {
+    const double t = est.timestamps_s[e] + o.time_offset_s;
+    const auto it = std::lower_bound(stamps.begin(), stamps.end(), t);
+    if (it == stamps.end()) continue;  // after the GT
+    const size_t hi = static_cast<size_t>(it - stamps.begin());
+    size_t lo = hi;
+    if (stamps[hi] > t) {
+      if (hi == 0) continue;  // before the GT
+      lo = hi - 1;
+    }
+    const double gap_s = stamps[hi] - stamps[lo];
+    if (gap_s > o.max_gt_gap_s) continue;
+    const double alpha = gap_s > 0.0 ? (t - stamps[lo]) / gap_s : 0.0;
+    const Eigen::Matrix4d& A = gt.T_world_body[lo];
+    const Eigen::Matrix4d& B = gt.T_world_body[hi];
+    const Eigen::Quaterniond qa(Eigen::Matrix3d(A.topLeftCorner<3, 3>())), qb(Eigen::Matrix3d(B.topLeftCorner<3, 3>()));
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    T.topLeftCorner<3, 3>() = qa.slerp(alpha, qb).toRotationMatrix();
+    T.topRightCorner<3, 1>() = (1.0 - alpha) * A.topRightCorner<3, 1>() + alpha * B.topRightCorner<3, 1>();
+    const size_t nearer = alpha <= 0.5 ? lo : hi;
+    out.time_s.push_back(t);
+    out.T_world_gt.push_back(T);
+    out.T_world_est.push_back(est.T_world_body[e]);
+    out.gt_index.push_back(nearer);
+    out.est_index.push_back(e);
+    out.max_abs_time_diff_s = std::max(out.max_abs_time_diff_s, std::abs(stamps[nearer] - t));
+  }
+  if (out.size() < 2)
+    throw InputError("interpolated the GT at only " + std::to_string(out.size()) + " estimate stamp(s): GT " + gt.path +
+                     " spans " + seconds(stamps.front()) + ".." + seconds(stamps.back()) + " s, estimate " + est.path +
+                     " spans " + seconds(est.timestamps_s.front() + o.time_offset_s) + ".." +
+                     seconds(est.timestamps_s.back() + o.time_offset_s) +
+                     " s (with offset), GT poses at most " + seconds(o.max_gt_gap_s) +
+                     " s apart around each (--t-max-gap); check that both use the same clock");
+}
+
 void associate_by_index(const Trajectory& gt, const Trajectory& est, AssociatedPoses& out) {
   if (gt.size() != est.size())
     throw InputError("by-index association needs trajectories of the same length: GT " + gt.path + " has " +
@@ -84,7 +126,10 @@ AssociatedPoses associate(const Trajectory& gt, const Trajectory& est, const Ass
       if (!t->has_timestamps())
         throw InputError(t->path + ": has no timestamps (KITTI format), so it cannot be associated by timestamp; "
                          "associate by index instead (--by-index)");
-    associate_by_timestamp(gt, est, options, out);
+    if (options.interpolate_gt)
+      associate_interpolating(gt, est, options, out);
+    else
+      associate_by_timestamp(gt, est, options, out);
   } else {
     associate_by_index(gt, est, out);
   }

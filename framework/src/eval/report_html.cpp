@@ -122,7 +122,11 @@ std::string report_html(const Evaluation& e, const std::string& dir, const std::
                   "</head><body>\n";
   h += "<h1>" + escape(e.title) + "</h1>\n<p>Ground truth <code>" + escape(e.gt_path) + "</code>, estimate <code>" +
        escape(e.est_path) + "</code>.<br>" + std::to_string(e.poses.size()) + " poses associated " +
-       (e.poses.mode == AssociationMode::Index ? "by index" : "by timestamp (largest |dt| " + num(e.poses.max_abs_time_diff_s, 4) + " s)") +
+       (e.poses.mode == AssociationMode::Index
+            ? "by index"
+            : std::string(e.poses.gt_interpolated ? "by timestamp, GT interpolated (largest |dt| to the nearer GT pose "
+                                                  : "by timestamp (largest |dt| ") +
+                  num(e.poses.max_abs_time_diff_s, 4) + " s)") +
        " of " + std::to_string(e.poses.gt_total) + " GT and " + std::to_string(e.poses.est_total) +
        " estimated; alignment <b>" + align_mode_name(e.alignment.mode) + "</b> (scale " + num(e.alignment.scale, 5) +
        (e.alignment.degenerate_positions ? ", rotation from the orientations: the positions are nearly collinear" : "") +

@@ -27,6 +27,7 @@ void association_object(JsonWriter& j, const Evaluation& e) {
   j.integer("est_poses", static_cast<long long>(e.poses.est_total));
   j.integer("pairs", static_cast<long long>(e.poses.size()));
   j.number("max_abs_time_diff_s", e.poses.max_abs_time_diff_s);
+  j.boolean("gt_interpolated", e.poses.gt_interpolated);
   j.end_object();
 }
 

@@ -95,7 +95,10 @@ std::string format_summary_table(const Evaluation& e) {
   };
   row("%s\n", e.title.c_str());
   row("  %zu poses associated (%s; GT %zu, estimate %zu), alignment %s, GT path %.2f m\n", e.poses.size(),
-      e.poses.mode == AssociationMode::Index ? "by index" : "by timestamp", e.poses.gt_total, e.poses.est_total,
+      e.poses.mode == AssociationMode::Index ? "by index"
+      : e.poses.gt_interpolated             ? "by timestamp, GT interpolated"
+                                            : "by timestamp",
+      e.poses.gt_total, e.poses.est_total,
       align_mode_name(e.alignment.mode), e.drift.gt_path_length_m);
   if (e.alignment.degenerate_positions)
     out += "  (positions nearly collinear: alignment rotation taken from the orientations, see docs/METRICS.md)\n";
