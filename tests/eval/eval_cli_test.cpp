@@ -1,4 +1,5 @@
 // `lvo eval` as a user runs it: exit codes, the table, the report folder.
+#include <cstdio>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -115,6 +116,34 @@ TEST(EvalCli, ToleranceFlagDecidesTheAssociation) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("151 poses associated"), std::string::npos) << r.out;
   EXPECT_EQ(run_lvo({"eval", "--gt", f.gt, "--est", f.est, "--t-offset", "-0.03"}).exit_code, 0);
+}
+
+TEST(EvalCli, InterpolateTakesTheGtAtTheEstimatesStamps) {
+  Files f;
+  // GT 1 m per 0.1 s straight along x; the estimate 5..41 ms into each step (varying, so that
+  // taking a neighbouring GT pose instead would not align away), at its true position.
+  std::string text = "# timestamp tx ty tz qx qy qz qw\n";
+  for (int i = 0; i < 150; ++i) {
+    const double into_s = 0.005 + 0.004 * ((i * 7) % 10);
+    char line[128];
+    std::snprintf(line, sizeof(line), "%.6f %.6f 0 0 0 0 0 1\n", 10.0 + 0.1 * i + into_s, i + 10.0 * into_s);
+    text += line;
+  }
+  write_file(f.est, text);
+  const fs::path out = f.dir.path() / "report";
+  const CliResult r = run_lvo({"eval", "--gt", f.gt, "--est", f.est, "--interpolate", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("150 poses associated (by timestamp, GT interpolated"), std::string::npos) << r.out;
+  const std::string json = read_text((out / "metrics.json").string());
+  EXPECT_NE(json.find("\"gt_interpolated\": true"), std::string::npos);
+  const auto at = json.find("\"ate_rmse_m\": ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_LT(std::stod(json.substr(at + 14)), 1e-6);  // the GT between its poses is the estimate's exactly
+  EXPECT_EQ(run_lvo({"eval", "--gt", f.gt, "--est", f.est, "--t-max-diff", "0.004"}).exit_code, 3)
+      << "at least 5 ms from every GT stamp";
+  EXPECT_EQ(run_lvo({"eval", "--gt", f.gt, "--est", f.est, "--interpolate", "--by-index"}).exit_code, 2);
+  EXPECT_EQ(run_lvo({"eval", "--gt", f.gt, "--est", f.est, "--interpolate", "--t-max-gap", "0.05"}).exit_code, 3)
+      << "the GT poses are 0.1 s apart";
 }
 
 TEST(CompareCli, BadCommandLinesFailBeforeAnyRun) {
