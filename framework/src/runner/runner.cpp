@@ -59,7 +59,7 @@ RunSummary run_odometry(const PipelineConfig& config, const RunOptions& options)
   spdlog::info("input: {}", source->describe());
   spdlog::info("config: {} ({} nodes, output '{}')", config.file, config.nodes.size(), config.output_node);
 
-  TrajectoryWriter trajectory(options.output_dir);
+  TrajectoryWriter trajectory(options.output_dir, config.runner.pose_time_fraction);
   DiagnosticsWriter diagnostics(options.output_dir);
   Progress progress(options.progress);
   RunSummary summary;

@@ -44,9 +44,14 @@ std::string kitti_line(const Eigen::Matrix4d& T) {
   return out;
 }
 
-TrajectoryWriter::TrajectoryWriter(const std::string& dir)
+TrajectoryWriter::TrajectoryWriter(const std::string& dir, double pose_time_fraction)
     : tum_(dir + "/trajectory.tum"), kitti_(dir + "/trajectory.kitti") {
-  tum_.append("# timestamp tx ty tz qx qy qz qw  (lidarvo: os_sensor pose in the first scan's frame)");
+  char buf[256];
+  std::snprintf(buf, sizeof(buf),
+                "# timestamp tx ty tz qx qy qz qw  (lidarvo: os_sensor pose in the first scan's frame, at each "
+                "scan's pose time = column 0 + %.4f of its sweep)",
+                pose_time_fraction);
+  tum_.append(buf);
 }
 
 void TrajectoryWriter::write(double timestamp_s, const Eigen::Matrix4d& T_world_sensor) {

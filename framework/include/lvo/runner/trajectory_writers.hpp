@@ -33,7 +33,8 @@ std::string kitti_line(const Eigen::Matrix4d& T_world_sensor);
 /// trajectory.tum + trajectory.kitti in one folder.
 class TrajectoryWriter {
  public:
-  explicit TrajectoryWriter(const std::string& output_dir);
+  /// pose_time_fraction (runner.pose_time_fraction) goes into the TUM header: when the poses hold.
+  TrajectoryWriter(const std::string& output_dir, double pose_time_fraction);
   void write(double timestamp_s, const Eigen::Matrix4d& T_world_sensor);
 
  private:
