@@ -37,7 +37,7 @@ Eigen::Matrix4d T_scan_pose(const LidarScan& scan, const SweepVelocity& velocity
   if (!can_deskew(scan)) return Eigen::Matrix4d::Identity();
   const int64_t t0_ns = scan.timestamp_ns();
   const int64_t last_ns = *std::max_element(scan.column_timestamp_ns.begin(), scan.column_timestamp_ns.end());
-  const double tau_s = static_cast<double>(pose_time_ns(scan, pose_time_fraction) - t0_ns) * 1e-9;
+  const double tau_s = static_cast<double>(pose_time_ns(t0_ns, last_ns, pose_time_fraction) - t0_ns) * 1e-9;
   return sweep_pose(velocity, tau_s, static_cast<double>(last_ns - t0_ns) * 1e-9);
 }
 

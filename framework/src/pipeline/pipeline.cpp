@@ -104,14 +104,28 @@ void set_velocity_change(SweepVelocity& v, const Eigen::Matrix3d& R_after, const
   v.linear_change_m_per_s2 = (R_after * after.linear_m_per_s - R_before * before.linear_m_per_s) / span_s;
 }
 
-/// The step between two scans' pose times (lvo/pose_time.hpp) from the one between their scan
-/// times: each end moved along the sweep motion the solve assumed for it (the velocity the
-/// reference was deskewed with; the current scan's deskew velocity plus the solver's correction).
-/// Both motions are relative to the same fit, so a wrong level common to both cancels.
-Eigen::Matrix4d step_at_pose_times(const LidarScan& ref, const SweepVelocity& ref_motion, const Eigen::Matrix4d& T_ref_cur,
-                                   const LidarScan& cur, const SweepVelocity& cur_motion, double pose_time_fraction) {
-  return T_scan_pose(ref, ref_motion, pose_time_fraction).inverse() * T_ref_cur *
-         T_scan_pose(cur, cur_motion, pose_time_fraction);
+/// The motion between two scans' pose times (lvo/pose_time.hpp) from the one between their
+/// scan times: each end moved along its sweep (T_scan_pose) by the motion the solve assumed for
+/// it (the velocity the reference was deskewed with; the current scan's deskew velocity plus the
+/// solver's correction). Both motions are relative to the same fit, so a wrong level common to
+/// both cancels.
+Eigen::Matrix4d step_at_pose_times(const Eigen::Matrix4d& T_scan_pose_ref, const Eigen::Matrix4d& T_ref_cur,
+                                   const Eigen::Matrix4d& T_scan_pose_cur) {
+  return T_scan_pose_ref.inverse() * T_ref_cur * T_scan_pose_cur;
+}
+
+/// The deskew velocities of a solve's two scans into its input (lvo_solve_input documents them).
+void set_deskew_velocities(lvo_solve_input& input, const SweepVelocity& prev, const SweepVelocity& cur) {
+  for (int k = 0; k < 3; ++k) {
+    input.deskew_velocity_cur[k] = cur.angular_rad_per_s[k];
+    input.deskew_velocity_cur[3 + k] = cur.linear_m_per_s[k];
+    input.deskew_velocity_prev[k] = prev.angular_rad_per_s[k];
+    input.deskew_velocity_prev[3 + k] = prev.linear_m_per_s[k];
+    input.deskew_change_cur[k] = cur.angular_change_rad_per_s2[k];
+    input.deskew_change_cur[3 + k] = cur.linear_change_m_per_s2[k];
+    input.deskew_change_prev[k] = prev.angular_change_rad_per_s2[k];
+    input.deskew_change_prev[3 + k] = prev.linear_change_m_per_s2[k];
+  }
 }
 
 /// `applied` plus the solver's continuous-time correction, if it made one.
@@ -318,18 +332,7 @@ struct Pipeline::Impl {
     input.hint = &hint;
     if (r.deskewed && rejector.times_cur_s.size() == rejector.correspondences.size()) {
       input.time_cur_s = rejector.times_cur_s.data();
-      const SweepVelocity& v = velocity_cur_applied;
-      const SweepVelocity& v_prev = velocity_ref_applied;
-      for (int k = 0; k < 3; ++k) {
-        input.deskew_velocity_cur[k] = v.angular_rad_per_s[k];
-        input.deskew_velocity_cur[3 + k] = v.linear_m_per_s[k];
-        input.deskew_velocity_prev[k] = v_prev.angular_rad_per_s[k];
-        input.deskew_velocity_prev[3 + k] = v_prev.linear_m_per_s[k];
-        input.deskew_change_cur[k] = v.angular_change_rad_per_s2[k];
-        input.deskew_change_cur[3 + k] = v.linear_change_m_per_s2[k];
-        input.deskew_change_prev[k] = v_prev.angular_change_rad_per_s2[k];
-        input.deskew_change_prev[3 + k] = v_prev.linear_change_m_per_s2[k];
-      }
+      set_deskew_velocities(input, velocity_ref_applied, velocity_cur_applied);
     }
     const auto t0 = Clock::now();
     s.solver->solve(input, s.pose);
@@ -620,8 +623,9 @@ struct Pipeline::Impl {
         rotation_angle_deg(dT.topLeftCorner<3, 3>()) > kMaxSmoothingCorrectionDeg)
       return;
     r.T_prev_cur_previous_smoothed = again.T_prev_cur;
-    r.T_prev_cur_at_pose_time_previous_smoothed = step_at_pose_times(*k.ref_raw, v_a, again.T_prev_cur, *k.cur_raw, cur_motion,
-                                                                     config.runner.pose_time_fraction);
+    const double fraction = config.runner.pose_time_fraction;
+    r.T_prev_cur_at_pose_time_previous_smoothed = step_at_pose_times(
+        T_scan_pose(*k.ref_raw, v_a, fraction), again.T_prev_cur, T_scan_pose(*k.cur_raw, cur_motion, fraction));
   }
 
   /// runner.keyframe_anchoring, once the step is solved and scan_last is this scan as it will be
@@ -688,22 +692,13 @@ struct Pipeline::Impl {
     static const double kNoFiringTimes[1] = {0.0};
     if (a.deskewed) {
       input.time_cur_s = kNoFiringTimes;
-      for (int k = 0; k < 3; ++k) {
-        input.deskew_velocity_prev[k] = anchor_ref.applied.angular_rad_per_s[k];
-        input.deskew_velocity_prev[3 + k] = anchor_ref.applied.linear_m_per_s[k];
-        input.deskew_change_prev[k] = anchor_ref.applied.angular_change_rad_per_s2[k];
-        input.deskew_change_prev[3 + k] = anchor_ref.applied.linear_change_m_per_s2[k];
-        input.deskew_velocity_cur[k] = a.applied.angular_rad_per_s[k];
-        input.deskew_velocity_cur[3 + k] = a.applied.linear_m_per_s[k];
-        input.deskew_change_cur[k] = a.applied.angular_change_rad_per_s2[k];
-        input.deskew_change_cur[3 + k] = a.applied.linear_change_m_per_s2[k];
-      }
+      set_deskew_velocities(input, anchor_ref.applied, a.applied);
     }
     lvo_pose_out pose{};
     pose.struct_size = sizeof(lvo_pose_out);
     try {
       anchor_solver->solve(input, pose);
-      const Eigen::Matrix4d T = T_scan_pose_anchor.inverse() * sdk::to_matrix(pose.T_prev_cur) * T_scan_pose_cur;
+      const Eigen::Matrix4d T = step_at_pose_times(T_scan_pose_anchor, sdk::to_matrix(pose.T_prev_cur), T_scan_pose_cur);
       const Eigen::Matrix4d D = anchor.T_anchor_cur().inverse() * T;
       spdlog::debug("keyframe anchoring: scan {} against {}: {:.4f} m, {:.4f} deg from the chain ({} dense residuals)",
                     a.scan->scan_index, anchor_ref.scan->scan_index, D.topRightCorner<3, 1>().norm(),
@@ -776,11 +771,11 @@ struct Pipeline::Impl {
       if (r.ok) {
         T_ref_cur = r.T_prev_cur;
         r.T_prev_cur = T_ref_last.inverse() * T_ref_cur;  // callers chain scan-to-scan steps
-        const SweepVelocity cur_motion = with_correction(velocity_cur_applied, sweep_correction);
-        T_ref_cur_at_pose_time = step_at_pose_times(*scan_ref, velocity_ref_applied, T_ref_cur, *in.scan, cur_motion,
-                                                    config.runner.pose_time_fraction);
+        const double fraction = config.runner.pose_time_fraction;
+        r.T_scan_pose = T_scan_pose(*in.scan, with_correction(velocity_cur_applied, sweep_correction), fraction);
+        T_ref_cur_at_pose_time =
+            step_at_pose_times(T_scan_pose(*scan_ref, velocity_ref_applied, fraction), T_ref_cur, r.T_scan_pose);
         r.T_prev_cur_at_pose_time = T_ref_last_at_pose_time.inverse() * T_ref_cur_at_pose_time;
-        r.T_scan_pose = T_scan_pose(*in.scan, cur_motion, config.runner.pose_time_fraction);
       }
     }
 
@@ -795,9 +790,7 @@ struct Pipeline::Impl {
       // guess + correction; against the previous scan, the reference's level is re-anchored too.
       // (Against an older keyframe it is not: the solver's prior holds the correction near the
       // guess, so adding the keyframe's anchor offset every step would accumulate it.)
-      SweepVelocity v = velocity_cur_applied;
-      v.angular_rad_per_s += sweep_correction->angular_rad_per_s;
-      v.linear_m_per_s += sweep_correction->linear_m_per_s;
+      SweepVelocity v = with_correction(velocity_cur_applied, sweep_correction);
       if (consecutive && velocity_ref_anchor) {
         v.angular_rad_per_s += velocity_ref_anchor->angular_rad_per_s - velocity_ref_applied.angular_rad_per_s;
         v.linear_m_per_s += velocity_ref_anchor->linear_m_per_s - velocity_ref_applied.linear_m_per_s;
