@@ -287,6 +287,20 @@ fs::path default_with_runner_line(const lvo::test::TempDir& dir, const std::stri
   return config;
 }
 
+/// configs/default.yaml with its `keyframe_anchoring: true` replaced by `replacement`, written
+/// into `dir` as `name`; empty (and a failure) if default.yaml does not anchor.
+fs::path default_without_anchoring(const lvo::test::TempDir& dir, const std::string& replacement, const std::string& name) {
+  std::string yaml = lvo::test::read_text((lvo::test::source_dir() / "configs" / "default.yaml").string());
+  const std::string on = "keyframe_anchoring: true";
+  const auto at = yaml.find(on);
+  EXPECT_NE(at, std::string::npos) << "configs/default.yaml should set runner.keyframe_anchoring: true";
+  if (at == std::string::npos) return {};
+  yaml.replace(at, on.size(), replacement);
+  const fs::path config = dir.path() / name;
+  std::ofstream(config) << yaml;
+  return config;
+}
+
 /// default.yaml and default.yaml + `line` (runner section) on the 40-scan walk; prints both rows.
 struct DefaultAndVariant {
   RunResult plain, variant;
@@ -339,13 +353,8 @@ constexpr int kAnchoringWalkScans = 150;
 TEST(KeyframeAnchoring, LowersTheRotationalDriftOfTheScanToScanChain) {
   const fs::path seq = sequence("urban", "walk", kAnchoringWalkScans);
   lvo::test::TempDir dir("lvo_anchoring");
-  std::string yaml = lvo::test::read_text((lvo::test::source_dir() / "configs" / "default.yaml").string());
-  const std::string on = "keyframe_anchoring: true";
-  const auto at = yaml.find(on);
-  ASSERT_NE(at, std::string::npos) << "configs/default.yaml should set runner.keyframe_anchoring: true";
-  yaml.replace(at, on.size(), "keyframe_anchoring: false");
-  const fs::path chain_only = dir.path() / "default_without_anchoring.yaml";
-  std::ofstream(chain_only) << yaml;
+  const fs::path chain_only = default_without_anchoring(dir, "keyframe_anchoring: false", "default_without_anchoring.yaml");
+  ASSERT_FALSE(chain_only.empty());
   const RunResult anchored = run_config(lvo::test::source_dir() / "configs" / "default.yaml", seq);
   const RunResult chained = run_config(chain_only, seq);
   ASSERT_TRUE(anchored.ok && chained.ok);
@@ -429,13 +438,9 @@ namespace {
 TEST(PoseTime, FractionZeroGivesTheScanTimeChain) {
   const fs::path seq = sequence("urban", "walk", kWalkScans);
   lvo::test::TempDir dir("lvo_pose_time");
-  std::string yaml = lvo::test::read_text((lvo::test::source_dir() / "configs" / "default.yaml").string());
-  const std::string on = "keyframe_anchoring: true";  // anchoring corrects only the output chain
-  const auto at = yaml.find(on);
-  ASSERT_NE(at, std::string::npos) << "configs/default.yaml should set runner.keyframe_anchoring: true";
-  yaml.replace(at, on.size(), "keyframe_anchoring: false\n  pose_time_fraction: 0");
-  const fs::path path = dir.path() / "scan_times.yaml";
-  std::ofstream(path) << yaml;
+  // (anchoring corrects only the output chain: off)
+  const fs::path path = default_without_anchoring(dir, "keyframe_anchoring: false\n  pose_time_fraction: 0", "scan_times.yaml");
+  ASSERT_FALSE(path.empty());
   lvo::host::PluginRegistry registry;
   const lvo::PipelineConfig config = lvo::load_pipeline_config(path.string(), registry);
   ASSERT_EQ(config.runner.pose_time_fraction, 0.0);
