@@ -157,6 +157,10 @@ class PointToPlaneSolverPlugin final : public lvo::sdk::PoseSolver {
           out.sweep_velocity_correction[k] = dense.angular_correction_rad_per_s[k];
           out.sweep_velocity_correction[3 + k] = dense.linear_correction_m_per_s[k];
         }
+        if (dense.has_deskew_response && LVO_HAS_FIELD(&out, lvo_pose_out, deskew_response)) {
+          out.has_deskew_response = 1;
+          Eigen::Map<Eigen::Matrix<double, 12, 18, Eigen::RowMajor>>(out.deskew_response) = dense.deskew_response;
+        }
       }
       return;
     }

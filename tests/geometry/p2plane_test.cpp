@@ -436,7 +436,7 @@ struct SweepPair {
   std::unique_ptr<lvo::sim::Scene> scene = lvo::sim::build_scene(lvo::sim::SceneKind::Urban, 1);
   Eigen::Isometry3d T_world_0;
   lvo::SweepVelocity velocity;
-  lvo::LidarScan prev, cur, cur_raw;  ///< cur_raw: as measured (distorted)
+  lvo::LidarScan prev, cur, prev_raw, cur_raw;  ///< *_raw: as measured (distorted)
   RigidMotion truth;
 
   SweepPair() {
@@ -453,7 +453,8 @@ struct SweepPair {
     const lvo::ouster::XyzLut lut = lvo::ouster::make_xyz_lut(*sensor);
     velocity.linear_m_per_s = Eigen::Vector3d(1.3, 0.1, 0.0);
     velocity.angular_rad_per_s = Eigen::Vector3d(0, 0, yaw_rate);
-    lvo::deskew_scan(lvo::ouster::make_lidar_scan(model.simulate_frame(0), sensor, lut, 0), velocity, prev);
+    prev_raw = lvo::ouster::make_lidar_scan(model.simulate_frame(0), sensor, lut, 0);
+    lvo::deskew_scan(prev_raw, velocity, prev);
     cur_raw = lvo::ouster::make_lidar_scan(model.simulate_frame(1), sensor, lut, 1);
     lvo::deskew_scan(cur_raw, velocity, cur);
     const double dt_s = 1.0 / sensor->frame_rate_hz;
@@ -539,6 +540,96 @@ TEST(P2PlaneSweep, RecoversTheMotionBetweenDeskewedScans) {
 }  // namespace
 
 namespace {
+
+/// The solution as a 12-vector relative to `base`: the left increment of the pose (T = Exp(xi) base)
+/// and the sweep velocity correction.
+Eigen::Matrix<double, 12, 1> state_of(const DenseResult& r, const RigidMotion& base) {
+  Eigen::Matrix<double, 12, 1> x;
+  const Eigen::Matrix3d dR = r.T_prev_cur.R_prev_cur * base.R_prev_cur.transpose();
+  const Eigen::AngleAxisd aa(dR);
+  x.head<3>() = aa.angle() * aa.axis();
+  x.segment<3>(3) = r.T_prev_cur.t_prev_cur - dR * base.t_prev_cur;
+  x.segment<3>(6) = r.angular_correction_rad_per_s;
+  x.segment<3>(9) = r.linear_correction_m_per_s;
+  return x;
+}
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+/// Solves the sweep pair with both scans deskewed with the true velocity bent by `change_prev` /
+/// `change_cur` (angular rad/s^2, linear m/s^2) and the current one's velocity off by
+/// `shift_cur` (rad/s, m/s: the guess its correction is relative to), continuous time.
+DenseResult solve_bent(const SweepPair& pair, const Vector6d& change_prev, const Vector6d& change_cur,
+                       const Vector6d& shift_cur) {
+  const auto bent = [&](const Vector6d& c) {
+    lvo::SweepVelocity v = pair.velocity;
+    v.angular_change_rad_per_s2 = c.head<3>();
+    v.linear_change_m_per_s2 = c.tail<3>();
+    return v;
+  };
+  const lvo::SweepVelocity v_prev = bent(change_prev);
+  lvo::SweepVelocity v_cur = bent(change_cur);
+  v_cur.angular_rad_per_s += shift_cur.head<3>();
+  v_cur.linear_m_per_s += shift_cur.tail<3>();
+  lvo::LidarScan prev, cur;
+  lvo::deskew_scan(pair.prev_raw, v_prev, prev);
+  lvo::deskew_scan(pair.cur_raw, v_cur, cur);
+  double applied_prev[6], applied_cur[6];
+  as_array(v_prev, applied_prev);
+  as_array(v_cur, applied_cur);
+  const auto* shift = pair.cur_raw.sensor->pixel_shift_by_row.data();
+  lvo::p2plane::SweepUndo undo;
+  undo.set(applied_prev, change_prev.data(), prev.column_timestamp_ns.data(), shift, prev.height, prev.width);
+  lvo::p2plane::CurrentSweep sweep;
+  sweep.set(applied_cur, change_cur.data(), cur.column_timestamp_ns.data(), shift, cur.height, cur.width);
+  PointToPlaneSolver solver{SolverOptions{}};
+  return solver.solve(cloud_of(prev), cloud_of(cur), lvo::p2plane::FeatureTerms{}, pair.truth, &undo, &sweep);
+}
+
+// ABI 1.3 deskew_response: fixed-lag smoothing moves a step by it instead of solving it again once
+// the neighbouring sweeps tell how the motion went through the step's two sweeps. It must predict
+// what the second solve gives: bend each scan's deskew (0.06 deg of pitch mid-sweep), or shift
+// the current scan's deskew velocity (the prior's centre), solve again, compare the moves.
+TEST(P2PlaneSweep, TheDeskewResponsePredictsHowTheSolutionMovesWithAnotherDeskew) {
+  const SweepPair pair;
+  const Vector6d zero = Vector6d::Zero();
+  const DenseResult base = solve_bent(pair, zero, zero, zero);
+  ASSERT_TRUE(base.dense_ok) << base.failure;
+  ASSERT_TRUE(base.has_deskew_response);
+  Vector6d change, shift;
+  change << 0.3, 1.0, -0.5, 0.1, 0.0, 0.3;
+  shift << 0.02, 0.05, -0.03, 0.1, 0.05, 0.1;
+  const char* names[] = {"bent previous deskew", "bent current deskew", "current deskew velocity shifted"};
+  for (int column_block = 0; column_block < 3; ++column_block) {
+    const DenseResult moved = column_block == 0   ? solve_bent(pair, change, zero, zero)
+                              : column_block == 1 ? solve_bent(pair, zero, change, zero)
+                                                  : solve_bent(pair, zero, zero, shift);
+    ASSERT_TRUE(moved.dense_ok) << moved.failure;
+    Eigen::Matrix<double, 12, 1> actual = state_of(moved, base.T_prev_cur);
+    actual.tail<6>() -= state_of(base, base.T_prev_cur).tail<6>();
+    // The correction is relative to the deskew velocity, and the points are redone from it: a
+    // shift d moves the sweep's motion (deskew + correction) only as far as the prior pulls it.
+    if (column_block == 2) actual.tail<6>() += shift;
+    const Eigen::Matrix<double, 12, 1> predicted =
+        base.deskew_response.middleCols<6>(6 * column_block) * (column_block == 2 ? shift : change);
+    // Rotation as metres at 10 m (a typical lever arm), velocities as metres over half a sweep.
+    const auto metres = [](Eigen::Matrix<double, 12, 1> x) {
+      x.head<3>() *= 10.0;
+      x.segment<3>(6) *= 10.0 * 0.05;
+      x.tail<3>() *= 0.05;
+      return x;
+    };
+    const double moved_m = metres(actual).norm(), miss_m = metres(actual - predicted).norm();
+    std::printf("%s: the solution moved %.2f mm (rotation at 10 m, velocities over half a sweep), the response "
+                "predicts it to %.2f mm; pitch %.4f deg predicted %.4f, pitch rate %.3f deg/s predicted %.3f\n",
+                names[column_block], 1e3 * moved_m, 1e3 * miss_m, actual[1] / kDeg, predicted[1] / kDeg,
+                actual[7] / kDeg, predicted[7] / kDeg);
+    EXPECT_GT(moved_m, 0.002) << names[column_block] << ": it must move the solution for the test to mean anything";
+    // First order over a solve that re-associates: measured 25 %, 15 % and 36 % of the move off
+    // (no response: 100 %, the wrong sign: 200 %).
+    EXPECT_LT(miss_m, 0.4 * moved_m) << names[column_block];
+  }
+}
 
 /// The host deskews the current scan with a guess (the last sweep's velocity); a hand-held sensor
 /// pitches within the sweep, so the guess misses ~20 deg/s (`missed_*`). Features as the lift

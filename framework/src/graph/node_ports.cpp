@@ -100,6 +100,10 @@ const std::vector<host::ParamInfo>& runner_params() {
               "either side of them (the mean over the sweep from the steps, its change from the neighbouring sweeps'), "
               "so a turn or a pitch that changes within a sweep is not taken as motion. The trajectory is written one "
               "scan late; one more lift/reject/solve per scan."),
+      boolean("smoothing_solve_again", true,
+              "With fixed_lag_smoothing: solve the step again (true), or, when the solver reports how its solution "
+              "responds to a bent deskew (lvo_pose_out.deskew_response, p2plane), move it by that first-order response "
+              "instead: no second solve."),
       boolean("keyframes", false,
               "Match each scan against the last keyframe instead of the previous scan: no drift while standing still or creeping."),
       number("keyframe_max_translation_m", 1.0, 0.0, 1e3, "m", "With keyframes: a new keyframe once a scan is farther than this from the last."),

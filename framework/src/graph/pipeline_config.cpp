@@ -264,6 +264,7 @@ RunnerConfig read_runner(const YAML::Node& node, const YamlContext& ctx) {
   r.deskew = graph::param_number(v, "deskew") != 0.0;
   r.deskew_two_pass = graph::param_number(v, "deskew_two_pass") != 0.0;
   r.fixed_lag_smoothing = graph::param_number(v, "fixed_lag_smoothing") != 0.0;
+  r.smoothing_solve_again = graph::param_number(v, "smoothing_solve_again") != 0.0;
   r.keyframes = graph::param_number(v, "keyframes") != 0.0;
   r.keyframe_max_translation_m = graph::param_number(v, "keyframe_max_translation_m");
   r.keyframe_max_rotation_deg = graph::param_number(v, "keyframe_max_rotation_deg");

@@ -177,6 +177,8 @@ struct Pipeline::Impl {
   Eigen::Matrix3d R_before_ref = Eigen::Matrix3d::Identity();  // rotation from the reference's frame to that sweep's
   Eigen::Matrix3d R_ref_anchor = Eigen::Matrix3d::Identity();  // this step's rotation (with velocity_ref_anchor)
   std::optional<SweepVelocity> sweep_correction;     // the solver's continuous-time estimate, this step
+  using DeskewResponse = Eigen::Matrix<double, 12, 18>;  // lvo_pose_out.deskew_response
+  std::optional<DeskewResponse> deskew_response;      // the output solver's, this step
   // runner.keyframe_anchoring: a second instance of the output solver (seed: hint, rigid, no
   // features) registers the last scan against the anchor scan, as both were finally deskewed.
   std::unique_ptr<host::SolverInstance> anchor_solver;
@@ -198,6 +200,9 @@ struct Pipeline::Impl {
     double dt_s = 0.0;
     lvo_motion_hint hint{};
     SweepVelocity ref_applied;                                   // what ref_raw was deskewed with
+    SweepVelocity cur_applied;                                   // what cur_raw was deskewed with
+    std::optional<SweepVelocity> cur_correction;                 // the solver's sweep correction for cur_raw
+    std::optional<DeskewResponse> deskew_response;               // the solver's, for this step
     std::optional<SweepVelocity> velocity_before;              // mean velocity of the sweep before ref's (its frame)
     Eigen::Matrix3d R_before_ref = Eigen::Matrix3d::Identity();  // rotation of the step from that sweep's scan to ref
   };
@@ -356,6 +361,11 @@ struct Pipeline::Impl {
     r.condition = s.pose.condition;
     r.ok = true;
     sweep_correction.reset();
+    deskew_response.reset();
+    if (s.pose.has_deskew_response) {
+      const DeskewResponse D = Eigen::Map<const Eigen::Matrix<double, 12, 18, Eigen::RowMajor>>(s.pose.deskew_response);
+      if (D.allFinite()) deskew_response = D;
+    }
     if (s.pose.has_sweep_velocity) {
       SweepVelocity c;
       for (int k = 0; k < 3; ++k) {
@@ -546,6 +556,9 @@ struct Pipeline::Impl {
     k.dt_s = dt_s;
     k.hint = hint;
     k.ref_applied = velocity_ref_applied;
+    k.cur_applied = velocity_cur_applied;
+    k.cur_correction = sweep_correction;
+    k.deskew_response = deskew_response;
     k.velocity_before.reset();
     k.R_before_ref.setIdentity();
     k.matches.resize(nodes.size());
@@ -586,6 +599,10 @@ struct Pipeline::Impl {
       set_velocity_change(v_a, R_a, step_b, Eigen::Matrix3d::Identity(), step_a, dt_mean_s);
     set_velocity_change(v_b, R_b, next, R_a.transpose(), step_a, 2.0 * dt_mean_s);
 
+    if (!config.runner.smoothing_solve_again && k.deskew_response && k.cur_correction) {
+      move_by_deskew_response(k, v_a, v_b, r);
+      return;
+    }
     StepResult again;
     again.has_step = true;
     const std::shared_ptr<const LidarScan> ref = deskewed(k.ref_raw, v_a, again);
@@ -626,6 +643,42 @@ struct Pipeline::Impl {
     const double fraction = config.runner.pose_time_fraction;
     r.T_prev_cur_at_pose_time_previous_smoothed = step_at_pose_times(
         T_scan_pose(*k.ref_raw, v_a, fraction), again.T_prev_cur, T_scan_pose(*k.cur_raw, cur_motion, fraction));
+  }
+
+  /// runner.smoothing_solve_again false: the kept step moved by the solver's first-order response
+  /// to the within-sweep changes smoothing found for its two sweeps (v_a, v_b: their changes), at
+  /// the cost of a 12 x 12 product instead of a second deskew and solve. The means stay those the
+  /// step was solved with.
+  void move_by_deskew_response(const KeptStep& k, const SweepVelocity& v_a, const SweepVelocity& v_b, StepResult& r) const {
+    Eigen::Matrix<double, 18, 1> bend;  // what the step was solved without
+    bend << v_a.angular_change_rad_per_s2 - k.ref_applied.angular_change_rad_per_s2,
+        v_a.linear_change_m_per_s2 - k.ref_applied.linear_change_m_per_s2,
+        v_b.angular_change_rad_per_s2 - k.cur_applied.angular_change_rad_per_s2,
+        v_b.linear_change_m_per_s2 - k.cur_applied.linear_change_m_per_s2,
+        v_b.angular_rad_per_s - k.cur_applied.angular_rad_per_s, v_b.linear_m_per_s - k.cur_applied.linear_m_per_s;
+    const Eigen::Matrix<double, 12, 1> dx = *k.deskew_response * bend;
+    if (!dx.allFinite()) return;
+    Eigen::Matrix4d T = k.T_ref_cur;  // T <- Exp(dx) T, as the solver steps
+    if (const double angle = dx.head<3>().norm(); angle > 0.0) {
+      const Eigen::Matrix3d dR = Eigen::AngleAxisd(angle, dx.head<3>() / angle).toRotationMatrix();
+      T.topLeftCorner<3, 3>() = dR * k.T_ref_cur.topLeftCorner<3, 3>();
+      T.topRightCorner<3, 1>() = dR * k.T_ref_cur.topRightCorner<3, 1>();
+    }
+    T.topRightCorner<3, 1>() += dx.segment<3>(3);
+    if (dx.segment<3>(3).norm() > kMaxSmoothingCorrectionM || dx.head<3>().norm() * 180.0 / M_PI > kMaxSmoothingCorrectionDeg)
+      return;
+    SweepVelocity ref_motion = k.ref_applied;
+    ref_motion.angular_change_rad_per_s2 = v_a.angular_change_rad_per_s2;
+    ref_motion.linear_change_m_per_s2 = v_a.linear_change_m_per_s2;
+    SweepVelocity cur_motion = with_correction(k.cur_applied, k.cur_correction);
+    cur_motion.angular_rad_per_s += dx.segment<3>(6);
+    cur_motion.linear_m_per_s += dx.segment<3>(9);
+    cur_motion.angular_change_rad_per_s2 = v_b.angular_change_rad_per_s2;
+    cur_motion.linear_change_m_per_s2 = v_b.linear_change_m_per_s2;
+    const double fraction = config.runner.pose_time_fraction;
+    r.T_prev_cur_previous_smoothed = T;
+    r.T_prev_cur_at_pose_time_previous_smoothed =
+        step_at_pose_times(T_scan_pose(*k.ref_raw, ref_motion, fraction), T, T_scan_pose(*k.cur_raw, cur_motion, fraction));
   }
 
   /// runner.keyframe_anchoring, once the step is solved and scan_last is this scan as it will be

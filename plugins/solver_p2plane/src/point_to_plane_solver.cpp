@@ -38,6 +38,16 @@ double dense_weight(DenseKernel kernel, double r, double scale) {
   return 1.0 / (q * q);
 }
 
+/// rho''(r) of the same kernels (1 at r = 0): how the gradient rho'(r) changes with the residual.
+/// Geman-McClure: (1 - 3 r^2/s^2) / (1 + r^2/s^2)^3, clamped at 0: beyond s / sqrt(3) it is
+/// negative, and a few such residuals made the response swing (walk 0.029 -> 0.048 deg per step
+/// with deskew_response). The IRLS weight instead moved the solution of a bent pair 25-35 % off.
+double dense_curvature(DenseKernel kernel, double r, double scale) {
+  if (kernel == DenseKernel::huber) return std::abs(r) <= scale ? 1.0 : 0.0;
+  const double x = (r * r) / (scale * scale), q = 1.0 + x;
+  return std::max(0.0, (1.0 - 3.0 * x) / (q * q * q));
+}
+
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d S;
   S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
@@ -185,7 +195,7 @@ bool PointToPlaneSolver::interpolate_at(double row_f, double col_f, Eigen::Vecto
   return true;
 }
 
-void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, NormalEquations& ne) const {
+void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, NormalEquations& ne, bool curvature) const {
   const double inlier_gate_m = 3.0 * options_.kernel_scale_end_m;
   const bool ct = continuous_time();
   // Continuous time: the sweep block of a residual's Jacobian is tau * C u, with u = (s x n, n)
@@ -204,7 +214,7 @@ void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, 
     const Eigen::Vector3d s = T.apply(p);
     const Eigen::Vector3d n_prev = a.n_prev.cast<double>(), q_prev_m = a.q_prev_m.cast<double>();
     const double r = n_prev.dot(s - q_prev_m);  // point-to-plane residual, metres
-    const double w = dense_weight(options_.kernel, r, scale_m);
+    const double w = curvature ? dense_curvature(options_.kernel, r, scale_m) : dense_weight(options_.kernel, r, scale_m);
     // d r / d xi for T <- Exp(xi) T: u = (l x n, n), with the lever arm l at the midpoint of s and
     // q rather than at s. Why: s and q each carry their scan's range noise e d along the ray; at s
     // the Jacobian would hold the noise of the residual it multiplies, and E[(e d x n)(n . e d)] =
@@ -247,6 +257,11 @@ void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, 
     H0 += Hb;
     H1 += tau_b * Hb;
     H2 += (tau_b * tau_b) * Hb;
+    if (ct) {
+      const double bend_s2 = 0.5 * tau_b * (tau_b - duration_s);
+      ne.H_bend += bend_s2 * Hb;
+      ne.H_tau_bend += (tau_b * bend_s2) * Hb;
+    }
   }
   // ne.H is read through its upper triangle; write the full blocks (symmetric).
   ne.H.topLeftCorner<6, 6>() += H0;
@@ -256,6 +271,7 @@ void PointToPlaneSolver::accumulate_dense(const RigidMotion& T, double scale_m, 
   C.topLeftCorner<3, 3>() = Rt;
   C.topRightCorner<3, 3>() = -Rt * skew(T.t_prev_cur);
   C.bottomRightCorner<3, 3>() = Rt;
+  ne.C = C;
   const Matrix6d H_uv = H1 * C.transpose();
   ne.H.block<6, 6>(0, 6) += H_uv;
   ne.H.block<6, 6>(6, 0) += H_uv.transpose();
@@ -299,9 +315,7 @@ void PointToPlaneSolver::accumulate_features(const FeatureTerms& features, const
   }
 }
 
-PointToPlaneSolver::Step PointToPlaneSolver::solve_step(const NormalEquations& ne) const {
-  Step step;
-  const bool ct = continuous_time();
+PointToPlaneSolver::VectorNd PointToPlaneSolver::state_scale() const {
   // Units: rotations times the lever arm are metres; a velocity correction times the RMS firing
   // time (~ sweep / sqrt(3)) is a displacement too. Normalised by the weight, the eigenvalues
   // are comparable between scans (1/3 per axis for isotropic normals).
@@ -309,20 +323,75 @@ PointToPlaneSolver::Step PointToPlaneSolver::solve_step(const NormalEquations& n
   VectorNd S;
   S << Eigen::Vector3d::Constant(1.0 / lever_arm_m_), Eigen::Vector3d::Ones(),
       Eigen::Vector3d::Constant(1.0 / (lever_arm_m_ * tau_rms_s)), Eigen::Vector3d::Constant(1.0 / tau_rms_s);
-  MatrixNd H = ne.H.selfadjointView<Eigen::Upper>();
-  VectorNd g = ne.g;
-  if (ct) {
-    // Prior pulling the correction to its current value's zero: one residual of the end kernel
-    // scale per prior sigma (H += (sigma_r / sigma_prior)^2 I, g += same * correction).
-    const double pa = std::pow(options_.kernel_scale_end_m / options_.sweep_prior_angular_rad_per_s, 2);
-    const double pl = std::pow(options_.kernel_scale_end_m / options_.sweep_prior_linear_m_per_s, 2);
-    for (int k = 0; k < 3; ++k) {
-      H(6 + k, 6 + k) += pa;
-      H(9 + k, 9 + k) += pl;
-      g[6 + k] += pa * cur_sweep_->angular_correction()[k];
-      g[9 + k] += pl * cur_sweep_->linear_correction()[k];
-    }
+  return S;
+}
+
+std::pair<double, double> PointToPlaneSolver::sweep_prior_precision() const {
+  return {std::pow(options_.kernel_scale_end_m / options_.sweep_prior_angular_rad_per_s, 2),
+          std::pow(options_.kernel_scale_end_m / options_.sweep_prior_linear_m_per_s, 2)};
+}
+
+void PointToPlaneSolver::with_sweep_prior(const NormalEquations& ne, MatrixNd& H, VectorNd& g) const {
+  H = ne.H.selfadjointView<Eigen::Upper>();
+  g = ne.g;
+  if (!continuous_time()) return;
+  // Prior pulling the correction to its current value's zero: one residual of the end kernel
+  // scale per prior sigma (H += (sigma_r / sigma_prior)^2 I, g += same * correction).
+  const auto [pa, pl] = sweep_prior_precision();
+  for (int k = 0; k < 3; ++k) {
+    H(6 + k, 6 + k) += pa;
+    H(9 + k, 9 + k) += pl;
+    g[6 + k] += pa * cur_sweep_->angular_correction()[k];
+    g[9 + k] += pl * cur_sweep_->linear_correction()[k];
   }
+}
+
+PointToPlaneSolver::DeskewResponse PointToPlaneSolver::deskew_response(const NormalEquations& ne) const {
+  DeskewResponse response = DeskewResponse::Zero();
+  MatrixNd H;
+  VectorNd g;
+  with_sweep_prior(ne, H, g);
+  if (!(ne.weight_sum > 0.0) || !H.allFinite()) return response;
+  const VectorNd S = state_scale();
+  const Eigen::SelfAdjointEigenSolver<MatrixNd> eig(S.asDiagonal() * H * S.asDiagonal() / ne.weight_sum);
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues()[kDim - 1] > 0.0)) return response;
+  // The inverse on the directions solve_step updates (the others stay at the seed, so they do
+  // not respond either).
+  MatrixNd H_inv = MatrixNd::Zero();
+  const double lambda_max = eig.eigenvalues()[kDim - 1];
+  for (int k = 0; k < kDim; ++k) {
+    const double lambda = eig.eigenvalues()[k];
+    if (lambda < options_.degenerate_eigenvalue_ratio * lambda_max) continue;
+    H_inv.noalias() += (1.0 / lambda) * eig.eigenvectors().col(k) * eig.eigenvectors().col(k).transpose();
+  }
+  H_inv = S.asDiagonal() * H_inv * S.asDiagonal() / ne.weight_sum;
+  // A change bends the point fired at tau by b(tau) (dw x p + dv). Bending the current scan moves
+  // every residual by b (C u)^T d_cur, the previous scan's points (the ones associated were fired
+  // at about the same tau) by -b u^T d_prev; the gradient sum w J r, J = (u, tau C u), moves by
+  // G d, and the solution by -H^-1 G d. The features (a small weight) are left out of G.
+  Eigen::Matrix<double, 12, 12> G;
+  const Matrix6d& C = ne.C;
+  G.block<6, 6>(0, 0) = -ne.H_bend;
+  G.block<6, 6>(0, 6) = ne.H_bend * C.transpose();
+  G.block<6, 6>(6, 0) = -C * ne.H_tau_bend;
+  G.block<6, 6>(6, 6) = C * ne.H_tau_bend * C.transpose();
+  response.leftCols<12>() = -H_inv * G;
+  // Moving the guess the correction is relative to (the prior's centre) by d moves the prior's
+  // gradient by -P d, and the solution by H^-1 P d; the points are redone from the same deskew.
+  const auto [pa, pl] = sweep_prior_precision();
+  Vector6d P;
+  P << Eigen::Vector3d::Constant(pa), Eigen::Vector3d::Constant(pl);
+  response.rightCols<6>() = H_inv.rightCols<6>() * P.asDiagonal();
+  return response.allFinite() ? response : DeskewResponse::Zero();
+}
+
+PointToPlaneSolver::Step PointToPlaneSolver::solve_step(const NormalEquations& ne) const {
+  Step step;
+  const bool ct = continuous_time();
+  const VectorNd S = state_scale();
+  MatrixNd H;
+  VectorNd g;
+  with_sweep_prior(ne, H, g);
   if (!(ne.weight_sum > 0.0) || !H.allFinite() || !g.allFinite()) return step;
   const int dim = ct ? kDim : 6;
   const MatrixX12 Hs = S.head(dim).asDiagonal() * H.topLeftCorner(dim, dim) * S.head(dim).asDiagonal() / ne.weight_sum;
@@ -458,6 +527,13 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
     result.has_sweep_velocity = true;
     result.angular_correction_rad_per_s = cur_sweep_->angular_correction();
     result.linear_correction_m_per_s = cur_sweep_->linear_correction();
+    // The response of the robust estimate: the Hessian of its cost at the solution (rho''
+    // weights) over the associations of the last iteration.
+    NormalEquations curvature;
+    accumulate_dense(T, scale_m, curvature, true);
+    accumulate_features(features, T, curvature);
+    result.deskew_response = deskew_response(curvature);
+    result.has_deskew_response = true;
   }
   return result;
 }

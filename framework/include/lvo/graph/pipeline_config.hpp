@@ -40,6 +40,7 @@ struct RunnerConfig {
   bool deskew = false;                  ///< undistort each scan's xyz for the motion during its sweep
   bool deskew_two_pass = false;         ///< with deskew: deskew both scans again with the solved step, solve again
   bool fixed_lag_smoothing = false;     ///< with deskew: solve each step again once the next one is known
+  bool smoothing_solve_again = true;    ///< with fixed_lag_smoothing: a second solve, not the solver's deskew response
   bool keyframes = false;               ///< match against the last keyframe instead of the previous scan
   double keyframe_max_translation_m = 1.0;  ///< a new keyframe once the scan is this far from the last
   double keyframe_max_rotation_deg = 10.0;  ///< ... or has rotated this much from it

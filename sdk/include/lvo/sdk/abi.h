@@ -28,7 +28,7 @@ extern "C" {
 /** ABI version this header describes. Bump MINOR for appended fields/functions, MAJOR for any
  *  incompatible change (which should never be needed). */
 #define LVO_ABI_MAJOR 1
-#define LVO_ABI_MINOR 2
+#define LVO_ABI_MINOR 3
 
 /** Name of the one function every plugin library exports (type lvo_plugin_library_fn). */
 #define LVO_PLUGIN_ENTRY_POINT "lvo_plugin_library"
@@ -218,6 +218,16 @@ typedef struct lvo_pose_out {
    *  this correction before it serves as the next reference. */
   int32_t has_sweep_velocity;
   double sweep_velocity_correction[6]; /**< (angular rad/s, linear m/s) in the cur frame */
+  /* ABI 1.3 */
+  /** 1 if deskew_response is set (a continuous-time solver that reported has_sweep_velocity). */
+  int32_t has_deskew_response;
+  /** Row-major 12 x 18, first order: how the solution would move had the host deskewed the scans
+   *  differently. Rows: the left increment of T_prev_cur (rotation rad, translation m;
+   *  T <- Exp(xi) T), then sweep_velocity_correction (6). Columns: a delta of deskew_change_prev
+   *  (6), of deskew_change_cur (6), of deskew_velocity_cur (6; the correction is relative to it,
+   *  so it moves the solver's prior on the sweep velocity). The host uses it to correct a step
+   *  once the next scan tells how the motion went through these sweeps, without solving again. */
+  double deskew_response[216];
 } lvo_pose_out;
 
 /* ----------------------------------------------------------------------------------------- */

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -94,6 +95,12 @@ struct DenseResult {
   bool has_sweep_velocity = false;        ///< the current sweep's velocity correction was estimated
   Eigen::Vector3d angular_correction_rad_per_s = Eigen::Vector3d::Zero();  ///< current frame
   Eigen::Vector3d linear_correction_m_per_s = Eigen::Vector3d::Zero();
+  /// Continuous time: d(pose left increment (6), sweep correction (6)) / d(extra within-sweep
+  /// change of the previous scan's deskew (6), of the current scan's (6), shift of the current
+  /// scan's deskew velocity (6)) at the solution, to first order (lvo_pose_out.deskew_response;
+  /// zero in the directions the solve froze).
+  bool has_deskew_response = false;
+  Eigen::Matrix<double, 12, 18> deskew_response = Eigen::Matrix<double, 12, 18>::Zero();
 };
 
 class PointToPlaneSolver {
@@ -125,6 +132,11 @@ class PointToPlaneSolver {
     std::size_t inliers = 0;        ///< ... within 3 end scales
     double inlier_sq_sum_m2 = 0.0;
     std::size_t features = 0;
+    /// Continuous time: sum w b(tau) u u^T and sum w tau b(tau) u u^T (b = tau (tau - D) / 2, the
+    /// profile of a within-sweep velocity change) and the C of the last accumulation, for
+    /// deskew_response().
+    Matrix6d H_bend = Matrix6d::Zero(), H_tau_bend = Matrix6d::Zero();
+    Matrix6d C = Matrix6d::Identity();
   };
   struct Step {
     VectorNd xi = VectorNd::Zero();
@@ -150,9 +162,20 @@ class PointToPlaneSolver {
   /// Bilinear xyz of the previous scan at continuous pixel (row_f, col_f), if the four pixels
   /// around it are valid and on one surface (no depth jump); q is left alone otherwise.
   bool interpolate_at(double row_f, double col_f, Eigen::Vector3f& q) const;
-  void accumulate_dense(const geometry::RigidMotion& T, double scale_m, NormalEquations& ne) const;
+  /// The IRLS normal equations of the dense residuals at T; `curvature`: weighted by the kernel's
+  /// rho'' instead of rho'/r (the exact Hessian of the robust cost, for deskew_response()).
+  void accumulate_dense(const geometry::RigidMotion& T, double scale_m, NormalEquations& ne, bool curvature = false) const;
   void accumulate_features(const FeatureTerms& features, const geometry::RigidMotion& T, NormalEquations& ne) const;
   Step solve_step(const NormalEquations& ne) const;
+  /// H and g with the sweep-velocity prior added (continuous time), full (not just the upper triangle).
+  void with_sweep_prior(const NormalEquations& ne, MatrixNd& H, VectorNd& g) const;
+  /// State units: rotations times the lever arm, velocities times the RMS firing time.
+  VectorNd state_scale() const;
+  /// (angular, linear) precision of the sweep-velocity prior.
+  std::pair<double, double> sweep_prior_precision() const;
+  using DeskewResponse = Eigen::Matrix<double, 12, 18>;
+  /// See DenseResult::deskew_response; the same well-observed directions as solve_step.
+  DeskewResponse deskew_response(const NormalEquations& ne) const;
   bool continuous_time() const { return cur_sweep_ && cur_sweep_->active(); }
 
   SolverOptions options_;
