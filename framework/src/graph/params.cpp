@@ -1,5 +1,6 @@
 #include "graph/params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -74,6 +75,18 @@ std::string format_default(const host::ParamInfo& p) {
   }
 }
 
+void check_unique_keys(const YAML::Node& map, const std::string& path, const YamlContext& ctx) {
+  if (!is_map(map)) return;
+  // Otherwise a second `fixed_lag_smoothing: false` appended to a config would be ignored.
+  std::vector<std::string> seen;
+  for (const auto& kv : map) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      ctx.fail(kv.first, path.empty() ? key : path + "." + key, "given twice (a key may appear once)");
+    seen.push_back(key);
+  }
+}
+
 host::ParamValues validate_params(const YAML::Node& params, const std::vector<host::ParamInfo>& schema,
                                   const std::string& yaml_path, const std::string& owner, const YamlContext& ctx) {
   if (!is_absent(params) && !params.IsMap())
@@ -81,6 +94,7 @@ host::ParamValues validate_params(const YAML::Node& params, const std::vector<ho
   std::vector<std::string> known;
   for (const auto& p : schema) known.push_back(p.name);
   if (is_map(params)) {
+    check_unique_keys(params, yaml_path, ctx);
     for (const auto& kv : params) {
       const std::string key = kv.first.as<std::string>();
       bool found = false;

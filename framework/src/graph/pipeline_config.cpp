@@ -30,6 +30,7 @@ namespace {
 
 void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& path,
                 const YamlContext& ctx) {
+  graph::check_unique_keys(map, path, ctx);
   for (const auto& kv : map) {
     const std::string key = kv.first.as<std::string>();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
@@ -303,6 +304,7 @@ PipelineConfig parse_pipeline_config(const std::string& yaml_text, const std::st
   const YAML::Node nodes_yaml = root["nodes"];
   if (!nodes_yaml.IsDefined() || !nodes_yaml.IsMap() || nodes_yaml.size() == 0)
     ctx.fail(root, "nodes", "missing or empty: a pipeline needs at least projector, frontend, lift, rejector and solver nodes");
+  graph::check_unique_keys(nodes_yaml, "nodes", ctx);
   std::vector<NodeConfig> nodes;
   for (const auto& kv : nodes_yaml) {
     const std::string name = kv.first.as<std::string>();
