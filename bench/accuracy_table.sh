@@ -70,7 +70,7 @@ done
 
 gen=$work/configs  # the temporary variants, rebuilt from the shipped configs on every run
 rm -rf "$gen" && mkdir -p "$gen"
-variant() {  # NAME SOURCE [deskew] [keyframes] [p2plane] [smoothing] [noanchoring]: SOURCE with those capabilities switched on (off)
+variant() {  # NAME SOURCE [deskew] [keyframes] [p2plane] [smoothing] [nosmoothing] [solveagain] [noanchoring]: SOURCE with those capabilities switched on (off)
   local name=$1 src=$2 f=$gen/$1.yaml
   shift 2
   cp "$src" "$f"
@@ -81,9 +81,11 @@ variant() {  # NAME SOURCE [deskew] [keyframes] [p2plane] [smoothing] [noanchori
         sed -i -E "/^  $cap:/d" "$f"
         sed -i "/^runner:/a\\  $cap: true" "$f" ;;
       p2plane) sed -i 's/plugin: umeyama/plugin: p2plane/' "$f" ;;
-      smoothing)
-        sed -i -E "/^  fixed_lag_smoothing:/d" "$f"
+      smoothing)  # with the second solve (umeyama has no deskew response)
+        sed -i -E "/^  (fixed_lag_smoothing|smoothing_solve_again):/d" "$f"
         sed -i "/^runner:/a\\  fixed_lag_smoothing: true" "$f" ;;
+      nosmoothing) sed -i -E "s/^  fixed_lag_smoothing: true/  fixed_lag_smoothing: false/; /^  smoothing_solve_again:/d" "$f" ;;
+      solveagain) sed -i -E "s/^  smoothing_solve_again: false/  smoothing_solve_again: true/" "$f" ;;
       noanchoring) sed -i -E "s/^  keyframe_anchoring: true/  keyframe_anchoring: false/" "$f" ;;
       *) echo "unknown capability $cap" >&2; exit 2 ;;
     esac
@@ -114,7 +116,7 @@ if [[ $skip != *grid* ]]; then
   for cfg in configs/{orb,brisk,klt}_{intensity,ambient,range}.yaml; do
     [ -f "$cfg" ] && grid+=("$(variant "$(basename "$cfg" .yaml)+deskew+smoothing" "$cfg" deskew smoothing)")
   done
-  grid+=("$(variant default-anchoring configs/default.yaml noanchoring)" "$(variant default+smoothing configs/default.yaml smoothing)")
+  grid+=("$(variant default-anchoring configs/default.yaml noanchoring)" "$(variant default-smoothing configs/default.yaml nosmoothing)" "$(variant default+solve-again configs/default.yaml solveagain)")
   compare "$work/grid" "$walk" "${grid[@]}"
   sections+=("grid|$work/grid|$walk")
 fi
@@ -129,7 +131,7 @@ if [[ $skip != *ablation* ]]; then
         "$(variant klt_ambient+deskew+keyframes+p2plane "$base" deskew keyframes p2plane)")
   [ -f configs/combined.yaml ] && abl+=(configs/combined.yaml "$(variant combined+p2plane configs/combined.yaml p2plane)")
   abl+=(configs/default.yaml "$(variant default-anchoring configs/default.yaml noanchoring)"
-        "$(variant default+smoothing configs/default.yaml smoothing)")
+        "$(variant default-smoothing configs/default.yaml nosmoothing)" "$(variant default+solve-again configs/default.yaml solveagain)")
   compare "$work/ablation" "$loop" "${abl[@]}"
   sections+=("ablation|$work/ablation|$loop")
 fi
@@ -137,7 +139,7 @@ degenerate_section() {  # table scene trajectory scans: geometry alone vs the fe
   local input configs=() c
   input=$(simulate "$2" "$3" "$4")
   for c in geometry_only klt_ambient klt_ambient_p2plane combined default; do [ -f "configs/$c.yaml" ] && configs+=("configs/$c.yaml"); done
-  configs+=("$(variant default-anchoring configs/default.yaml noanchoring)" "$(variant default+smoothing configs/default.yaml smoothing)")
+  configs+=("$(variant default-anchoring configs/default.yaml noanchoring)" "$(variant default-smoothing configs/default.yaml nosmoothing)" "$(variant default+solve-again configs/default.yaml solveagain)")
   compare "$work/$1" "$input" "${configs[@]}"
   sections+=("$1|$work/$1|$input")
 }
@@ -215,6 +217,8 @@ def features(label):  # what the config switches on, read from the copy that ran
     runner = text[text.find("\nrunner:"):] if "\nrunner:" in text else ""
     on = [k.replace("fixed_lag_", "").replace("keyframe_", "") for k in ("deskew", "keyframes", "keyframe_anchoring", "fixed_lag_smoothing")
           if re.search(rf"^\s+{k}:\s*true", runner, re.M)]
+    if "smoothing" in on and re.search(r"^\s+smoothing_solve_again:\s*false", runner, re.M):
+        on[on.index("smoothing")] = "smoothing (response)"
     p = re.search(r"pose:\s*\n(?:\s+.*\n)*?\s+params:\s*(\{[^}]*\})", text)
     extra = f" {p.group(1)}" if p and solver == "p2plane" else ""
     return ", ".join([solver + extra] + on)

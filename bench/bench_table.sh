@@ -19,10 +19,13 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 configs=(configs/{orb,klt,brisk}_{intensity,ambient,range}.yaml configs/combined.yaml configs/klt_ambient_p2plane.yaml
          configs/default.yaml)
-# default.yaml with runner.fixed_lag_smoothing (each step solved again one scan later)
-smoothing=$work/default+smoothing.yaml
-sed 's/^runner:/runner:\n  fixed_lag_smoothing: true/' configs/default.yaml > "$smoothing"
-grep -q 'fixed_lag_smoothing: true' "$smoothing" && configs+=("$smoothing")
+# default.yaml without its fixed-lag smoothing (every pose final when its scan is solved) and
+# with the smoothing's second solve instead of the solver's deskew response
+causal=$work/default-smoothing.yaml again=$work/default+solve-again.yaml
+sed -E 's/^  fixed_lag_smoothing: true/  fixed_lag_smoothing: false/; /^  smoothing_solve_again:/d' configs/default.yaml > "$causal"
+sed -E 's/^  smoothing_solve_again: false/  smoothing_solve_again: true/' configs/default.yaml > "$again"
+grep -q 'fixed_lag_smoothing: false' "$causal" && configs+=("$causal")
+grep -q 'smoothing_solve_again: true' "$again" && configs+=("$again")
 
 inputs=()  # "label|bench arguments"
 if "$lvo" help 2>/dev/null | grep -q '^  sim '; then

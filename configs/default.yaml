@@ -10,11 +10,11 @@
 # timestamps simply skip the deskew.
 #
 # What to change: nodes.features.plugin (orb | brisk | klt), nodes.image.plugin (intensity |
-# ambient | range | reflectivity), nodes.pose.plugin (umeyama: features only, faster),
-# runner.keyframes, runner.fixed_lag_smoothing (each step solved again one scan later: 15-53 %
-# less per-step rotation error for 4-6 ms more a scan and poses written one scan late; README
-# "Pipeline configs"), and any parameter listed by `lvo plugins describe NAME`. Check with
-# `lvo check FILE`.
+# ambient | range | reflectivity), nodes.pose.plugin (umeyama: features only, faster; it has no
+# deskew response, so the smoothing below then solves each step again), runner.keyframes,
+# runner.fixed_lag_smoothing (false: every pose written as soon as its scan is solved, at about
+# 1.5x the per-step rotation error; README "Pipeline configs"), and any parameter listed by
+# `lvo plugins describe NAME`. Check with `lvo check FILE`.
 nodes:
   image:
     kind: projector
@@ -65,3 +65,12 @@ runner:
   # 0.023 -> 0.015, 0.0125 -> 0.0088, 0.016 -> 0.0066 deg/m; per step +0.1 mm (docs/ACCURACY.md
   # problem 14).
   keyframe_anchoring: true
+  # Once the next scan is solved, each step is corrected for how the motion went through its two
+  # sweeps (the change within each from the sweeps on either side, the sweep's velocity from its
+  # own solve and the step after it), by the solver's first-order response to that deskew
+  # (smoothing_solve_again: false; a second solve does a little better for ~5 ms more a scan).
+  # Per step walk / corridor loop / loop 3.13 -> 2.38, 1.91 -> 2.96, 3.05 -> 2.55 mm and
+  # 0.041 -> 0.028, 0.073 -> 0.042, 0.044 -> 0.025 deg, for about 0.3 ms; each pose is written one
+  # scan (100 ms at 10 Hz) late (docs/ACCURACY.md problem 17).
+  fixed_lag_smoothing: true
+  smoothing_solve_again: false

@@ -56,7 +56,7 @@ constexpr Measured kMeasured[] = {
     {"brisk_intensity", 0.0188, 0.499},
     {"brisk_range", 0.0415, 0.597},
     {"combined", 0.0048, 0.046},
-    {"default", 0.0026, 0.040},
+    {"default", 0.0021, 0.028},
     {"geometry_only", 0.0036, 0.043},
     {"klt_ambient", 0.0226, 0.397},
     {"klt_ambient_p2plane", 0.0026, 0.040},
@@ -167,7 +167,7 @@ constexpr Measured kCorridorMeasured[] = {
     {"geometry_only", -0.0887, 0},
     {"klt_ambient_p2plane", -0.0000, 0},
     {"combined", -0.3387, 0},
-    {"default", -0.0000, 0},
+    {"default", -0.0019, 0},
 };
 
 class Corridor : public ::testing::TestWithParam<fs::path> {};
@@ -216,7 +216,7 @@ constexpr Measured kHallwayMeasured[] = {
     {"geometry_only", -4.0935, 0},  // -92.4 % of 4.43 m
     {"klt_ambient_p2plane", -0.0453, 0},  // -1.0 % of 4.43 m
     {"combined", -0.0532, 0},  // -1.2 % of 4.43 m
-    {"default", -0.0453, 0},  // -1.0 % of 4.43 m
+    {"default", -0.0759, 0},  // -1.7 % of 4.43 m
 };
 
 class Hallway : public ::testing::TestWithParam<fs::path> {};
@@ -268,74 +268,80 @@ TEST(FirstStep, DefaultFirstStepIsAsGoodAsTheOthers) {
 }
 
 
-// runner.deskew_two_pass (both scans deskewed again with the solved step and the velocity change
-// within each sweep, the step solved again) cuts the per-step rotation error of the default graph.
-// Measured on the 40-scan walk (2026-12-14 03:40 UTC, trajectory at the pose times): 0.040 -> 0.029
-// deg, 2.6 -> 2.7 mm (at the scan times, before: 0.080 -> 0.062 deg); asserted: at least 15 % lower
-// rotation error. (Over the 1240-scan loop it also lowers the per-step error, 0.138 ->
-// 0.111 deg, but the corridor loop drifts more: docs/ACCURACY.md.)
-/// configs/default.yaml with `line` added to its runner section, written into `dir`.
-fs::path default_with_runner_line(const lvo::test::TempDir& dir, const std::string& line) {
+/// configs/default.yaml with `text` replaced by `replacement`, written into `dir` as `name`;
+/// empty (and a failure) if default.yaml does not contain `text`.
+fs::path default_replacing(const lvo::test::TempDir& dir, const std::string& text, const std::string& replacement,
+                           const std::string& name) {
   std::string yaml = lvo::test::read_text((lvo::test::source_dir() / "configs" / "default.yaml").string());
-  const std::string key = "  deskew: true";
-  const auto at = yaml.find(key);
-  EXPECT_NE(at, std::string::npos) << "configs/default.yaml should set runner.deskew: true";
+  const auto at = yaml.find(text);
+  EXPECT_NE(at, std::string::npos) << "configs/default.yaml should contain '" << text << "'";
   if (at == std::string::npos) return {};
-  yaml.insert(yaml.find('\n', at) + 1, "  " + line + "\n");
-  const fs::path config = dir.path() / "default_variant.yaml";
-  std::ofstream(config) << yaml;
-  return config;
-}
-
-/// configs/default.yaml with its `keyframe_anchoring: true` replaced by `replacement`, written
-/// into `dir` as `name`; empty (and a failure) if default.yaml does not anchor.
-fs::path default_without_anchoring(const lvo::test::TempDir& dir, const std::string& replacement, const std::string& name) {
-  std::string yaml = lvo::test::read_text((lvo::test::source_dir() / "configs" / "default.yaml").string());
-  const std::string on = "keyframe_anchoring: true";
-  const auto at = yaml.find(on);
-  EXPECT_NE(at, std::string::npos) << "configs/default.yaml should set runner.keyframe_anchoring: true";
-  if (at == std::string::npos) return {};
-  yaml.replace(at, on.size(), replacement);
+  yaml.replace(at, text.size(), replacement);
   const fs::path config = dir.path() / name;
   std::ofstream(config) << yaml;
   return config;
 }
 
-/// default.yaml and default.yaml + `line` (runner section) on the 40-scan walk; prints both rows.
-struct DefaultAndVariant {
-  RunResult plain, variant;
-};
-DefaultAndVariant run_default_and_variant(const std::string& line) {
+const std::string kAnchoringOn = "keyframe_anchoring: true";
+const std::string kSmoothingOn = "fixed_lag_smoothing: true\n  smoothing_solve_again: false";
+
+/// configs/default.yaml with its `keyframe_anchoring: true` replaced by `replacement`.
+fs::path default_without_anchoring(const lvo::test::TempDir& dir, const std::string& replacement, const std::string& name) {
+  return default_replacing(dir, kAnchoringOn, replacement, name);
+}
+
+/// configs/default.yaml without its fixed-lag smoothing (each pose final once its scan is
+/// solved), plus the runner lines `extra`.
+fs::path causal_default(const lvo::test::TempDir& dir, const std::string& extra, const std::string& name) {
+  return default_replacing(dir, kSmoothingOn, "fixed_lag_smoothing: false" + (extra.empty() ? "" : "\n  " + extra), name);
+}
+
+// runner.deskew_two_pass (both scans deskewed again with the solved step and the velocity change
+// within each sweep, the step solved again) cuts the per-step rotation error of the default graph
+// without smoothing. Measured on the 40-scan walk (2026-12-14 03:40 UTC, trajectory at the pose
+// times): 0.040 -> 0.029 deg, 2.6 -> 2.7 mm (at the scan times, before: 0.080 -> 0.062 deg);
+// asserted: at least 15 % lower rotation error. (Over the 1240-scan loop it also lowers the
+// per-step error, 0.138 -> 0.111 deg, but the corridor loop drifts more: docs/ACCURACY.md.)
+TEST(TwoPassDeskew, LowersTheCausalPerStepRotationError) {
   const fs::path seq = sequence("urban", "walk", kWalkScans);
-  lvo::test::TempDir dir("lvo_default_variant");
-  const fs::path config = default_with_runner_line(dir, line);
-  DefaultAndVariant out;
-  if (config.empty()) return out;
-  out.plain = run_config(lvo::test::source_dir() / "configs" / "default.yaml", seq);
-  out.variant = run_config(config, seq);
-  std::printf("default: step RMSE %.4f m / %.3f deg; with %s %.4f m / %.3f deg\n", out.plain.e.step.t_rmse_m,
-              out.plain.e.step.r_rmse_deg, line.c_str(), out.variant.e.step.t_rmse_m, out.variant.e.step.r_rmse_deg);
-  return out;
+  lvo::test::TempDir dir("lvo_two_pass");
+  const fs::path causal = causal_default(dir, "", "causal.yaml");
+  const fs::path two_pass = causal_default(dir, "deskew_two_pass: true", "two_pass.yaml");
+  ASSERT_FALSE(causal.empty() || two_pass.empty());
+  const RunResult plain = run_config(causal, seq), variant = run_config(two_pass, seq);
+  ASSERT_TRUE(plain.ok && variant.ok);
+  std::printf("without smoothing: step RMSE %.4f m / %.3f deg; with deskew_two_pass %.4f m / %.3f deg\n",
+              plain.e.step.t_rmse_m, plain.e.step.r_rmse_deg, variant.e.step.t_rmse_m, variant.e.step.r_rmse_deg);
+  EXPECT_LT(variant.e.step.r_rmse_deg, 0.85 * plain.e.step.r_rmse_deg);
+  EXPECT_LT(variant.e.step.t_rmse_m, 1.2 * plain.e.step.t_rmse_m);
 }
 
-TEST(TwoPassDeskew, LowersTheDefaultPerStepRotationError) {
-  const DefaultAndVariant r = run_default_and_variant("deskew_two_pass: true");
-  ASSERT_TRUE(r.plain.ok && r.variant.ok);
-  EXPECT_LT(r.variant.e.step.r_rmse_deg, 0.85 * r.plain.e.step.r_rmse_deg);
-  EXPECT_LT(r.variant.e.step.t_rmse_m, 1.2 * r.plain.e.step.t_rmse_m);
-}
-
-// runner.fixed_lag_smoothing (each step solved again once the next is known, both sweeps deskewed
-// from the motion on either side) cuts the per-step rotation error of the default graph, and the
-// trajectory still has one pose per scan (run_config checks) although each is written a scan late.
-// Measured on the 40-scan walk (2026-12-14 03:40 UTC, trajectory at the pose times): 0.040 -> 0.022
-// deg, 2.6 -> 2.2 mm (at the scan times, before: 0.080 -> 0.035 deg); asserted: at least 25 % lower
-// rotation error, translation not more than 20 % higher.
-TEST(FixedLagSmoothing, LowersTheDefaultPerStepRotationError) {
-  const DefaultAndVariant r = run_default_and_variant("fixed_lag_smoothing: true");
-  ASSERT_TRUE(r.plain.ok && r.variant.ok);
-  EXPECT_LT(r.variant.e.step.r_rmse_deg, 0.75 * r.plain.e.step.r_rmse_deg);
-  EXPECT_LT(r.variant.e.step.t_rmse_m, 1.2 * r.plain.e.step.t_rmse_m);
+// runner.fixed_lag_smoothing (on in default.yaml): once the next scan is solved, each step is
+// corrected for how the motion went through its two sweeps, by the solver's deskew response
+// (smoothing_solve_again: false, as default.yaml) or by solving it again (true); the trajectory
+// still has one pose per scan (run_config checks) although each is written a scan late. Measured
+// on the 40-scan walk (2026-12-14 06:00 UTC): without smoothing 0.040 deg / 2.6 mm, with the
+// response 0.028 / 2.1, solved again 0.022 / 2.2; asserted: at least 20 % (response) and 30 %
+// (second solve) lower rotation error, translation not more than 10 % higher.
+TEST(FixedLagSmoothing, LowersThePerStepRotationErrorByResponseOrSecondSolve) {
+  const fs::path seq = sequence("urban", "walk", kWalkScans);
+  lvo::test::TempDir dir("lvo_smoothing");
+  const fs::path causal = causal_default(dir, "", "causal.yaml");
+  const fs::path solved_again =
+      default_replacing(dir, kSmoothingOn, "fixed_lag_smoothing: true\n  smoothing_solve_again: true", "again.yaml");
+  ASSERT_FALSE(causal.empty() || solved_again.empty());
+  const RunResult plain = run_config(causal, seq);
+  const RunResult response = run_config(lvo::test::source_dir() / "configs" / "default.yaml", seq);
+  const RunResult again = run_config(solved_again, seq);
+  ASSERT_TRUE(plain.ok && response.ok && again.ok);
+  std::printf("40-scan walk: step RMSE %.4f m / %.3f deg without smoothing, %.4f m / %.3f deg smoothed by the "
+              "response, %.4f m / %.3f deg solved again\n",
+              plain.e.step.t_rmse_m, plain.e.step.r_rmse_deg, response.e.step.t_rmse_m, response.e.step.r_rmse_deg,
+              again.e.step.t_rmse_m, again.e.step.r_rmse_deg);
+  EXPECT_LT(response.e.step.r_rmse_deg, 0.8 * plain.e.step.r_rmse_deg);
+  EXPECT_LT(response.e.step.t_rmse_m, 1.1 * plain.e.step.t_rmse_m);
+  EXPECT_LT(again.e.step.r_rmse_deg, 0.7 * plain.e.step.r_rmse_deg);
+  EXPECT_LT(again.e.step.t_rmse_m, 1.1 * plain.e.step.t_rmse_m);
 }
 
 }  // namespace
@@ -345,9 +351,9 @@ namespace {
 // runner.keyframe_anchoring (on in default.yaml: the scan-to-scan steps pulled towards
 // registrations against a keyframe every 4 scans) must cut the rotational drift of the scan-to-scan
 // chain without costing per-step accuracy. On a 150-scan walk (18.9 m: drift over 10..20 m
-// segments). Measured (2026-12-14 03:40 UTC, the chain of steps between pose times): drift 0.0141
-// -> 0.0109 deg/m, 0.291 -> 0.260 %, per step 3.14 -> 3.16 mm (at the scan times, before: 0.0281 ->
-// 0.0156 deg/m); asserted: at least 15 % less rotational drift, drift in % not higher by more than
+// segments). Measured (2026-12-14 06:00 UTC, default.yaml with its fixed-lag smoothing): drift
+// 0.0137 -> 0.0090 deg/m, 0.213 -> 0.143 %, per step 2.36 -> 2.34 mm (before the smoothing: 0.0141
+// -> 0.0109 deg/m; at the scan times: 0.0281 -> 0.0156 deg/m); asserted: at least 15 % less rotational drift, drift in % not higher by more than
 // 10 %, per-step translation at most 10 % higher.
 constexpr int kAnchoringWalkScans = 150;
 TEST(KeyframeAnchoring, LowersTheRotationalDriftOfTheScanToScanChain) {
@@ -375,9 +381,9 @@ namespace {
 // into its sweep, not at its scan time (column 0): scan to scan the continuous-time fit is a
 // line through how the two sweeps' poses differ, and the hand-held sensor's pitch and yaw change
 // within a sweep, which the line misses most at the sweep's start. On the 40-scan walk, default.yaml's
-// steps between pose times (what trajectory.tum chains) against the ground truth at the pose
-// times, and its steps between scan times (what the stages work with) against it at the scan
-// times. Measured (2026-12-14 03:35 UTC): 0.040 deg / 2.6 mm between pose times against 0.081 deg /
+// steps as solved (before its fixed-lag smoothing revises them) between pose times against the
+// ground truth at the pose times, and its steps between scan times (what the stages work with)
+// against it at the scan times. Measured (2026-12-14 03:35 UTC): 0.040 deg / 2.6 mm between pose times against 0.081 deg /
 // 4.8 mm between scan times; asserted: at most 0.6 of the rotation error, translation not higher.
 TEST(PoseTime, TheStepsBetweenPoseTimesMissTheMotionWithinTheSweepLessThanBetweenScanTimes) {
   const fs::path seq = sequence("urban", "walk", kWalkScans);

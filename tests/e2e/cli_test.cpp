@@ -125,10 +125,18 @@ TEST(Cli, TwoThreadsWriteTheSameTrajectoryAsOne) {
     std::ofstream(keyframed) << yaml << "\n  keyframes: true\n";
     configs.push_back(keyframed.string());
   }
-  // ... and with fixed-lag smoothing (poses written one scan late, the previous one revised).
-  const fs::path smoothed = dir.path() / "smoothing_default.yaml";
-  std::ofstream(smoothed) << lvo::test::read_text(config("default.yaml")) << "\n  fixed_lag_smoothing: true\n";
-  configs.push_back(smoothed.string());
+  // ... and default.yaml without its fixed-lag smoothing (each pose final at once; with it, poses
+  // are written one scan late, the previous one revised).
+  const fs::path causal = dir.path() / "causal_default.yaml";
+  {
+    std::string yaml = lvo::test::read_text(config("default.yaml"));
+    const std::string smoothing = "fixed_lag_smoothing: true";
+    const auto at = yaml.find(smoothing);
+    ASSERT_NE(at, std::string::npos) << "default.yaml smooths";
+    yaml.replace(at, smoothing.size(), "fixed_lag_smoothing: false");
+    std::ofstream(causal) << yaml;
+  }
+  configs.push_back(causal.string());
   std::vector<std::string> one_thread;  // trajectories, in the order of configs
   for (const std::string& cfg : configs) {
     std::string tum[2];
@@ -146,8 +154,8 @@ TEST(Cli, TwoThreadsWriteTheSameTrajectoryAsOne) {
   }
   EXPECT_NE(one_thread[3], one_thread[0]) << "keyframes must change the third pose (matched to scan 0, not 1)";
   EXPECT_NE(one_thread[4], one_thread[1]) << "keyframes must change the third pose (matched to scan 0, not 1)";
-  // Smoothing solves step 0 -> 1 again once scan 2 is in: the second pose is the revised one; all
-  // three are written although each waits for the next scan.
+  // Smoothing revises step 0 -> 1 once scan 2 is in: default.yaml's second pose is the revised
+  // one; all three are written although each waits for the next scan.
   const auto pose_line = [](const std::string& tum, int k) {
     std::istringstream in(tum);
     std::string line;
@@ -155,7 +163,7 @@ TEST(Cli, TwoThreadsWriteTheSameTrajectoryAsOne) {
       if (!line.empty() && line[0] != '#' && i++ == k) return line;
     return std::string();
   };
-  EXPECT_EQ(pose_line(one_thread[5], 0), pose_line(one_thread[1], 0));
-  EXPECT_NE(pose_line(one_thread[5], 1), pose_line(one_thread[1], 1)) << "smoothing must revise the second pose";
+  EXPECT_EQ(pose_line(one_thread[1], 0), pose_line(one_thread[5], 0));
+  EXPECT_NE(pose_line(one_thread[1], 1), pose_line(one_thread[5], 1)) << "smoothing must revise the second pose";
   EXPECT_EQ(run_lvo({"run", "-c", config("orb_ambient.yaml"), "-i", "x.pcap", "-o", "o", "--threads", "3"}).exit_code, 2);
 }
