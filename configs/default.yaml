@@ -70,7 +70,7 @@ runner:
   # own solve and the step after it), by the solver's first-order response to that deskew
   # (smoothing_solve_again: false; a second solve does a little better for ~5 ms more a scan).
   # Per step walk / corridor loop / loop 3.13 -> 2.38, 1.91 -> 2.96, 3.05 -> 2.55 mm and
-  # 0.041 -> 0.028, 0.073 -> 0.042, 0.044 -> 0.025 deg, for about 0.3 ms; each pose is written one
+  # 0.041 -> 0.028, 0.073 -> 0.042, 0.044 -> 0.025 deg, for about 0.15 ms; each pose is written one
   # scan (100 ms at 10 Hz) late (docs/ACCURACY.md problem 17).
   fixed_lag_smoothing: true
   smoothing_solve_again: false
