@@ -578,8 +578,10 @@ struct Pipeline::Impl {
   /// the walk) and the change within the sweep that the sweeps on either side imply (central
   /// difference of the steps' mean velocities, each rotated into the sweep's own frame; one-sided
   /// for the first). The causal deskew only had the previous sweep's velocity and the solver's
-  /// estimate of the current one, so a turn ending mid-sweep went into the step.
-  /// Sets r.T_prev_cur_previous_smoothed when the second solve succeeds and is plausible.
+  /// estimate of the current one, so a turn ending mid-sweep went into the step. With
+  /// runner.smoothing_solve_again false and a solver that reports its deskew response, the step is
+  /// moved by that instead of solved again (move_by_deskew_response).
+  /// Sets r.T_prev_cur_previous_smoothed when the correction succeeds and is plausible.
   void smooth_previous_step(double dt_s, StepResult& r) {
     if (!kept_step || kept_step->cur_raw != scan_ref_raw || !(kept_step->dt_s > 0.0) || !(dt_s > 0.0)) return;
     const KeptStep& k = *kept_step;
@@ -646,9 +648,10 @@ struct Pipeline::Impl {
   }
 
   /// runner.smoothing_solve_again false: the kept step moved by the solver's first-order response
-  /// to the within-sweep changes smoothing found for its two sweeps (v_a, v_b: their changes), at
-  /// the cost of a 12 x 12 product instead of a second deskew and solve. The means stay those the
-  /// step was solved with.
+  /// (lvo_pose_out.deskew_response) to what smoothing found for its two sweeps: the changes within
+  /// them (v_a, v_b) and the current sweep's velocity as the next step re-anchored it (v_b's mean;
+  /// the centre of the solver's sweep prior). A 12 x 18 product instead of a second deskew and
+  /// solve; the reference's mean stays the one the step was solved with.
   void move_by_deskew_response(const KeptStep& k, const SweepVelocity& v_a, const SweepVelocity& v_b, StepResult& r) const {
     Eigen::Matrix<double, 18, 1> bend;  // what the step was solved without
     bend << v_a.angular_change_rad_per_s2 - k.ref_applied.angular_change_rad_per_s2,
