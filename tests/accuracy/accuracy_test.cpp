@@ -344,6 +344,39 @@ TEST(FixedLagSmoothing, LowersThePerStepRotationErrorByResponseOrSecondSolve) {
   EXPECT_LT(again.e.step.t_rmse_m, 1.1 * plain.e.step.t_rmse_m);
 }
 
+// runner.smoothing_solve_again: false needs a solver that reports its deskew response; umeyama
+// does not, so its steps are solved again exactly as with true (the trajectories are identical),
+// and they are smoothed (not the causal trajectory).
+TEST(FixedLagSmoothing, ASolverWithoutADeskewResponseIsSolvedAgain) {
+  const fs::path seq = sequence("urban", "walk", kWalkScans);
+  lvo::test::TempDir dir("lvo_smoothing_umeyama");
+  const std::string base = lvo::test::read_text((lvo::test::source_dir() / "configs" / "klt_ambient.yaml").string());
+  ASSERT_NE(base.find("plugin: umeyama"), std::string::npos);
+  ASSERT_NE(base.find("\nrunner:\n"), std::string::npos);
+  const auto variant = [&](const std::string& name, const std::string& runner_lines) {
+    std::string yaml = base;
+    yaml.insert(yaml.find("\nrunner:\n") + 9, runner_lines);
+    const fs::path path = dir.path() / name;
+    std::ofstream(path) << yaml;
+    return path;
+  };
+  const auto trajectory = [&](const fs::path& config) {
+    const fs::path out = dir.path() / (config.stem().string() + "_out");
+    const auto r = run_lvo({"run", "-c", config.string(), "-i", (seq / "scan.pcap").string(), "-o", out.string(),
+                            "--no-progress", "--log-level", "warn"});
+    EXPECT_EQ(r.exit_code, 0) << config << "\n" << r.err;
+    return lvo::test::read_text((out / "trajectory.tum").string());
+  };
+  const std::string causal = trajectory(variant("causal.yaml", "  deskew: true\n"));
+  const std::string response = trajectory(
+      variant("response.yaml", "  deskew: true\n  fixed_lag_smoothing: true\n  smoothing_solve_again: false\n"));
+  const std::string again = trajectory(
+      variant("again.yaml", "  deskew: true\n  fixed_lag_smoothing: true\n  smoothing_solve_again: true\n"));
+  ASSERT_FALSE(causal.empty());
+  EXPECT_EQ(response, again) << "without a deskew response the step is solved again";
+  EXPECT_NE(response, causal) << "the steps are smoothed";
+}
+
 }  // namespace
 
 namespace {
