@@ -530,6 +530,7 @@ struct Pipeline::Impl {
       if (!s.projector && !s.frontend) s.produced = false;
     const SweepVelocity keep_ref = velocity_ref_applied, keep_cur = velocity_cur_applied;
     const std::optional<SweepVelocity> keep_correction = sweep_correction;
+    const std::optional<DeskewResponse> keep_response = deskew_response;
     velocity_ref_applied = v_ref;
     velocity_cur_applied = v_cur;
     run_nodes(*ref, *cur_redo, hint, redo, false);
@@ -537,6 +538,7 @@ struct Pipeline::Impl {
       velocity_ref_applied = keep_ref;
       velocity_cur_applied = keep_cur;
       sweep_correction = keep_correction;
+      deskew_response = keep_response;
       r.times = redo.times;
       return cur;
     }
@@ -601,7 +603,9 @@ struct Pipeline::Impl {
       set_velocity_change(v_a, R_a, step_b, Eigen::Matrix3d::Identity(), step_a, dt_mean_s);
     set_velocity_change(v_b, R_b, next, R_a.transpose(), step_a, 2.0 * dt_mean_s);
 
-    if (!config.runner.smoothing_solve_again && k.deskew_response && k.cur_correction) {
+    // (The response has no column for the reference's mean: a reference never deskewed with an
+    // estimate, whose mean the step's replaces above, is solved again.)
+    if (!config.runner.smoothing_solve_again && k.deskew_response && k.cur_correction && !is_zero(k.ref_applied)) {
       move_by_deskew_response(k, v_a, v_b, r);
       return;
     }
@@ -621,6 +625,7 @@ struct Pipeline::Impl {
     }
     const SweepVelocity keep_ref = velocity_ref_applied, keep_cur = velocity_cur_applied;
     const std::optional<SweepVelocity> keep_correction = sweep_correction;
+    const std::optional<DeskewResponse> keep_response = deskew_response;
     velocity_ref_applied = v_a;
     velocity_cur_applied = v_b;
     run_nodes(*ref, *cur, k.hint, again, false);
@@ -628,6 +633,7 @@ struct Pipeline::Impl {
     velocity_ref_applied = keep_ref;
     velocity_cur_applied = keep_cur;
     sweep_correction = keep_correction;
+    deskew_response = keep_response;
     for (size_t i = 0; i < nodes.size(); ++i)
       if (nodes[i].frontend) std::swap(nodes[i].matches, kept_step->matches[i]);
     r.times.deskew_ms += again.times.deskew_ms;
@@ -797,6 +803,7 @@ struct Pipeline::Impl {
     std::shared_ptr<const LidarScan> cur = deskewed(in.scan, velocity_guess, r);
     velocity_cur_applied = r.deskewed ? *velocity_guess : SweepVelocity{};
     sweep_correction.reset();
+    deskew_response.reset();
 
     // Stages see the motion from the reference to this scan.
     lvo_motion_hint hint{};

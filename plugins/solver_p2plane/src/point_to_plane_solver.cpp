@@ -462,6 +462,7 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
   NormalEquations ne;
   Step step;
   int associated_stride = 0, association_passes = 0;
+  double last_scale_m = scale_m;  // the kernel scale of the last accumulation
   bool reassociate = true;
   for (int it = 0; it < options_.max_iterations; ++it) {
     // While the kernel is still wide the iterations only bring the estimate near: an eighth of
@@ -474,6 +475,7 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
     }
     ne = NormalEquations{};
     accumulate_dense(T, scale_m, ne);
+    last_scale_m = scale_m;
     const std::size_t needed = options_.min_associations / static_cast<std::size_t>(stride);
     if (ne.dense < needed) {
       result.failure = format_failure("%.0f dense associations, %.0f needed", static_cast<double>(ne.dense),
@@ -530,10 +532,10 @@ DenseResult PointToPlaneSolver::solve(const OrganizedCloud& prev, const Organize
     // The response of the robust estimate: the Hessian of its cost at the solution (rho''
     // weights) over the associations of the last iteration.
     NormalEquations curvature;
-    accumulate_dense(T, scale_m, curvature, true);
+    accumulate_dense(T, last_scale_m, curvature, true);
     accumulate_features(features, T, curvature);
     result.deskew_response = deskew_response(curvature);
-    result.has_deskew_response = true;
+    result.has_deskew_response = !result.deskew_response.isZero(0.0);  // zero: it could not be computed
   }
   return result;
 }
