@@ -96,10 +96,10 @@ const std::vector<host::ParamInfo>& runner_params() {
               "sweep spans the step; the velocity changing within the sweep from the neighbouring sweeps') and solve the "
               "step again: a hand-held sensor's velocity changes within one sweep. One more lift/reject/solve per scan."),
       boolean("fixed_lag_smoothing", false,
-              "With deskew: once the next scan is in, solve each step again with both sweeps deskewed by the motion on "
-              "either side of them (the mean over the sweep from the steps, its change from the neighbouring sweeps'), "
-              "so a turn or a pitch that changes within a sweep is not taken as motion. The trajectory is written one "
-              "scan late; one more lift/reject/solve per scan."),
+              "With deskew: once the next scan is in, correct each step for the motion on either side of its two "
+              "sweeps (the mean over the sweep from the steps, its change from the neighbouring sweeps'), so a turn "
+              "or a pitch that changes within a sweep is not taken as motion. The trajectory is written one scan late; "
+              "smoothing_solve_again says how (a second lift/reject/solve per scan, or the solver's deskew response)."),
       boolean("smoothing_solve_again", true,
               "With fixed_lag_smoothing: solve the step again (true), or, when the solver reports how its solution "
               "responds to a bent deskew (lvo_pose_out.deskew_response, p2plane), move it by that first-order response "
