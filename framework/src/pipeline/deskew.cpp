@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "lvo/pose_time.hpp"
+#include "pipeline/rotation_vector.hpp"
 
 namespace lvo {
 
@@ -17,8 +18,7 @@ bool can_deskew(const LidarScan& scan) {
 SweepVelocity velocity_of_step(const Eigen::Matrix4d& T_prev_cur, double dt_s) {
   SweepVelocity v;
   if (!(dt_s > 0.0)) return v;
-  const Eigen::AngleAxisd step_rotation(Eigen::Matrix3d(T_prev_cur.topLeftCorner<3, 3>()));
-  v.angular_rad_per_s = step_rotation.axis() * step_rotation.angle() / dt_s;
+  v.angular_rad_per_s = rotation_vector_of(T_prev_cur.topLeftCorner<3, 3>()) / dt_s;
   v.linear_m_per_s = T_prev_cur.topRightCorner<3, 1>() / dt_s;
   return v;
 }
@@ -26,9 +26,8 @@ SweepVelocity velocity_of_step(const Eigen::Matrix4d& T_prev_cur, double dt_s) {
 Eigen::Matrix4d sweep_pose(const SweepVelocity& velocity, double tau_s, double sweep_s) {
   const double bend_s2 = 0.5 * tau_s * (tau_s - sweep_s);
   const Eigen::Vector3d rotvec = velocity.angular_rad_per_s * tau_s + velocity.angular_change_rad_per_s2 * bend_s2;
-  const double angle = rotvec.norm();
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-  if (angle > 1e-12) T.topLeftCorner<3, 3>() = Eigen::AngleAxisd(angle, rotvec / angle).toRotationMatrix();
+  T.topLeftCorner<3, 3>() = rotation_of(rotvec);
   T.topRightCorner<3, 1>() = velocity.linear_m_per_s * tau_s + velocity.linear_change_m_per_s2 * bend_s2;
   return T;
 }

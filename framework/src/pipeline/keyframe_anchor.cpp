@@ -5,22 +5,13 @@
 
 #include <Eigen/Geometry>
 
+#include "pipeline/rotation_vector.hpp"
+
 namespace lvo {
 
 namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-
-Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
-
-Eigen::Matrix3d rotation_of(const Eigen::Vector3d& v) {
-  const double angle = v.norm();
-  if (!(angle > 0.0)) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, v / angle).toRotationMatrix();
-}
 
 /// The motion of a (rotation vector, translation) pair, rotation and translation separately.
 Eigen::Matrix4d motion_of(const Eigen::Matrix<double, 6, 1>& x) {
@@ -76,7 +67,7 @@ bool KeyframeAnchor::wants_new_anchor() const {
   if (!has_anchor_) return true;
   const Eigen::Matrix3d R = T_anchor_cur_.topLeftCorner<3, 3>();
   return T_anchor_cur_.topRightCorner<3, 1>().norm() > options_.max_translation_m ||
-         rotation_vector(R).norm() * kRadToDeg > options_.max_rotation_deg;
+         rotation_vector_of(R).norm() * kRadToDeg > options_.max_rotation_deg;
 }
 
 bool KeyframeAnchor::add_registration(const Eigen::Matrix4d& T_anchor_cur_registered) {
@@ -87,7 +78,7 @@ bool KeyframeAnchor::add_registration(const Eigen::Matrix4d& T_anchor_cur_regist
   const Eigen::Matrix<double, 6, 1> remaining = pending_per_step_ * pending_steps_;
   const Eigen::Matrix4d D = (T_anchor_cur_ * motion_of(remaining)).inverse() * T_anchor_cur_registered;
   Eigen::Matrix<double, 6, 1> d;
-  d << rotation_vector(D.topLeftCorner<3, 3>()), D.topRightCorner<3, 1>();
+  d << rotation_vector_of(D.topLeftCorner<3, 3>()), D.topRightCorner<3, 1>();
   if (d.tail<3>().norm() > options_.max_correction_m || d.head<3>().norm() * kRadToDeg > options_.max_correction_deg)
     return false;
   const int steps = std::max(1, options_.every_scans);

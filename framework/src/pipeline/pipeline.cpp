@@ -20,6 +20,7 @@
 #include "lvo/pipeline/deskew.hpp"
 #include "lvo/pipeline/keyframe_anchor.hpp"
 #include "pipeline/image_frame.hpp"
+#include "pipeline/rotation_vector.hpp"
 
 namespace lvo {
 
@@ -666,16 +667,13 @@ struct Pipeline::Impl {
         v_b.linear_change_m_per_s2 - k.cur_applied.linear_change_m_per_s2,
         v_b.angular_rad_per_s - k.cur_applied.angular_rad_per_s, v_b.linear_m_per_s - k.cur_applied.linear_m_per_s;
     const Eigen::Matrix<double, 12, 1> dx = *k.deskew_response * bend;
-    if (!dx.allFinite()) return;
-    Eigen::Matrix4d T = k.T_ref_cur;  // T <- Exp(dx) T, as the solver steps
-    if (const double angle = dx.head<3>().norm(); angle > 0.0) {
-      const Eigen::Matrix3d dR = Eigen::AngleAxisd(angle, dx.head<3>() / angle).toRotationMatrix();
-      T.topLeftCorner<3, 3>() = dR * k.T_ref_cur.topLeftCorner<3, 3>();
-      T.topRightCorner<3, 1>() = dR * k.T_ref_cur.topRightCorner<3, 1>();
-    }
-    T.topRightCorner<3, 1>() += dx.segment<3>(3);
-    if (dx.segment<3>(3).norm() > kMaxSmoothingCorrectionM || dx.head<3>().norm() * 180.0 / M_PI > kMaxSmoothingCorrectionDeg)
+    if (!dx.allFinite() || dx.segment<3>(3).norm() > kMaxSmoothingCorrectionM ||
+        dx.head<3>().norm() * 180.0 / M_PI > kMaxSmoothingCorrectionDeg)
       return;
+    Eigen::Matrix4d T = k.T_ref_cur;  // T <- Exp(dx) T, as the solver steps
+    const Eigen::Matrix3d dR = rotation_of(dx.head<3>());
+    T.topLeftCorner<3, 3>() = dR * k.T_ref_cur.topLeftCorner<3, 3>();
+    T.topRightCorner<3, 1>() = dR * k.T_ref_cur.topRightCorner<3, 1>() + dx.segment<3>(3);
     SweepVelocity ref_motion = k.ref_applied;
     ref_motion.angular_change_rad_per_s2 = v_a.angular_change_rad_per_s2;
     ref_motion.linear_change_m_per_s2 = v_a.linear_change_m_per_s2;
